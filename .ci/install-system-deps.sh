@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
-# Debian packages the optional NLP backends build against (README "Solver backends"):
-# cyipopt against coinor-libipopt-dev (+ LAPACK/BLAS), PyNumero's ASL library against
-# libamplsolver-dev.  Idempotent; skips with a message when not root or without apt-get.
+# Debian packages the workbench needs: the optional NLP backends build against them (README
+# "Solver backends": cyipopt against coinor-libipopt-dev + LAPACK/BLAS, PyNumero's ASL library
+# against libamplsolver-dev); each .ci/apt-packages.d/*.txt adds more (one package per line, #
+# comments), e.g. the database server and the browser the tests use.
+# Idempotent; skips with a message when not root or without apt-get.
 set -euo pipefail
 
 PACKAGES=(
     build-essential cmake pkg-config
     coinor-libipopt-dev liblapack-dev libblas-dev libamplsolver-dev
 )
+shopt -s nullglob
+for list in "$(dirname "$0")"/apt-packages.d/*.txt; do
+    while read -r package _; do
+        [[ -z "$package" || "$package" == \#* ]] || PACKAGES+=("$package")
+    done <"$list"
+done
 
 if ! command -v apt-get >/dev/null 2>&1; then
     echo "install-system-deps: no apt-get here; skipping (optional backends may be unavailable)"
