@@ -1,5 +1,16 @@
 """Durable results: runs, cases, metrics and trajectories (SQLAlchemy)."""
 
+from .keys import run_key, software_version
 from .record import RUN_KINDS, RunRecord
+from .store import UNFINISHED, Store, StoreError, open_store
 
-__all__ = ["RUN_KINDS", "RunRecord"]
+__all__ = [
+    "RUN_KINDS",
+    "UNFINISHED",
+    "RunRecord",
+    "Store",
+    "StoreError",
+    "open_store",
+    "run_key",
+    "software_version",
+]

@@ -1,0 +1,257 @@
+"""The results store: ``save`` a :class:`RunRecord`, ``load`` it back, ``query`` runs as a table.
+
+Every ``save`` is one transaction (case, run, metrics, trajectories): a run interrupted at any
+point leaves nothing behind, and a failing write (full disk, lost server) leaves what was stored
+before untouched and raises :class:`StoreError` with one readable line.
+"""
+
+from __future__ import annotations
+
+import math
+import uuid
+from collections.abc import Sequence
+from datetime import UTC, datetime
+
+import pandas as pd
+from sqlalchemy import Engine, func, select
+from sqlalchemy.dialects.postgresql import insert as postgresql_insert
+from sqlalchemy.dialects.sqlite import insert as sqlite_insert
+from sqlalchemy.exc import DBAPIError
+
+from workbench.errors import InputError
+
+from .engine import READ_ONLY, connect_engine, first_line, make_url_text
+from .frames import FORMAT, frame_to_parquet, parquet_to_frame
+from .keys import content_hash, json_safe, run_key, software_version
+from .record import RUN_KINDS, RunRecord
+from .schema import CaseRow, MetricRow, RunRow, TrajectoryRow
+
+#: Statuses of runs that did not finish (worker lost, time limit, crash): a rerun recomputes them.
+UNFINISHED = ("error", "timeout")
+QUERY_COLUMNS = ("run_id", "kind", "status", "case_name", "created", "message", "parent", "key")
+ORDER_COLUMNS = {
+    "created": RunRow.created,
+    "kind": RunRow.kind,
+    "status": RunRow.status,
+    "case_name": RunRow.case_name,
+    "run_id": RunRow.id,
+}
+DISK_FULL = ("disk is full", "no space left", "could not extend file", "disk full")
+
+
+class StoreError(InputError):
+    """The store could not be written or read; nothing stored before was changed."""
+
+
+def _write_error(error: DBAPIError, url: str) -> StoreError:
+    text = first_line(error.orig)
+    where = f"store {url}"
+    if any(marker in text.lower() for marker in DISK_FULL):
+        return StoreError(where, f"disk full ({text}); the run was not stored", "free disk space")
+    return StoreError(where, f"cannot write ({text}); the run was not stored", "check the database")
+
+
+class Store:
+    """Runs in one database (see :func:`open_store`)."""
+
+    def __init__(self, engine: Engine):
+        self.engine = engine
+        self.url = make_url_text(engine.url.render_as_string(hide_password=False))
+
+    def _reading(self):
+        return self.engine.connect().execution_options(**{READ_ONLY: True})
+
+    def _insert(self, table):
+        dialect = self.engine.dialect.name
+        if dialect == "postgresql":
+            return postgresql_insert(table).on_conflict_do_nothing()
+        if dialect == "sqlite":
+            return sqlite_insert(table).on_conflict_do_nothing()
+        raise StoreError(f"store {self.url}", f"dialect {dialect} is not supported")
+
+    def save(self, record: RunRecord) -> str:
+        """Store ``record`` in one transaction; fills and returns its run id (and key, created)."""
+        if record.kind not in RUN_KINDS:
+            raise InputError("record.kind", f"unknown kind {record.kind!r}", f"use {RUN_KINDS}")
+        version_text = record.software_version or software_version()
+        key = record.key or run_key(record.kind, record.case, record.options, version_text)
+        run_id = uuid.uuid4().hex
+        created = datetime.now(UTC)
+        case = json_safe(record.case)
+        case_hash = content_hash(case)
+        blobs = [
+            {"run_id": run_id, "name": name, "rows": len(frame), "format": FORMAT,
+             "data": frame_to_parquet(frame)}
+            for name, frame in record.trajectories.items()
+        ]  # fmt: skip
+        try:
+            with self.engine.begin() as connection:
+                connection.execute(
+                    self._insert(CaseRow.__table__),
+                    {"hash": case_hash, "name": record.case_name, "definition": case},
+                )
+                connection.execute(
+                    RunRow.__table__.insert(),
+                    {
+                        "id": run_id,
+                        "key": key,
+                        "kind": record.kind,
+                        "status": record.status,
+                        "message": record.message,
+                        "case_name": record.case_name,
+                        "case_hash": case_hash,
+                        "options": json_safe(record.options),
+                        "payload": json_safe(record.payload),
+                        "timings": json_safe(record.timings),
+                        "software_version": version_text,
+                        "created": created,
+                        "parent": record.parent,
+                    },
+                )
+                metrics = [
+                    {"run_id": run_id, "name": name, "value": _finite_or_none(value)}
+                    for name, value in record.metrics.items()
+                ]
+                if metrics:
+                    connection.execute(MetricRow.__table__.insert(), metrics)
+                if blobs:
+                    connection.execute(TrajectoryRow.__table__.insert(), blobs)
+        except DBAPIError as error:
+            raise _write_error(error, self.url) from None
+        record.run_id, record.key, record.created = run_id, key, created
+        record.software_version = version_text
+        return run_id
+
+    def resolve(self, run_id: str) -> str:
+        """The full run id of ``run_id`` or of a unique prefix of one; InputError otherwise."""
+        with self._reading() as connection:
+            ids = connection.scalars(
+                select(RunRow.id).where(RunRow.id.startswith(run_id, autoescape=True)).limit(2)
+            ).all()
+        if len(ids) == 1 and len(run_id) >= 4 or run_id in ids:
+            return run_id if run_id in ids else ids[0]
+        problem = "no such run" if not ids else "matches several runs"
+        raise InputError(f"run {run_id}", problem, "give a run id from `workbench runs`")
+
+    def load(self, run_id: str) -> RunRecord:
+        """The stored run with its trajectories as DataFrames; InputError if unknown."""
+        run_id = self.resolve(run_id)
+        with self._reading() as connection:
+            run = connection.execute(select(RunRow.__table__).where(RunRow.id == run_id)).one()
+            case = connection.scalar(
+                select(CaseRow.definition).where(CaseRow.hash == run.case_hash)
+            )
+            metrics = connection.execute(
+                select(MetricRow.name, MetricRow.value).where(MetricRow.run_id == run_id)
+            ).all()
+            frames = connection.execute(
+                select(TrajectoryRow.name, TrajectoryRow.data).where(TrajectoryRow.run_id == run_id)
+            ).all()
+        return RunRecord(
+            kind=run.kind,
+            case_name=run.case_name,
+            case=case,
+            options=run.options,
+            status=run.status,
+            message=run.message,
+            metrics={name: math.nan if value is None else value for name, value in metrics},
+            payload=run.payload,
+            trajectories={name: parquet_to_frame(data) for name, data in frames},
+            timings=run.timings,
+            parent=run.parent,
+            run_id=run.id,
+            key=run.key,
+            created=_utc(run.created),
+            software_version=run.software_version,
+        )
+
+    def _filtered(self, statement, kind, status, case, run_ids):
+        for column, value in ((RunRow.kind, kind), (RunRow.status, status)):
+            if value is not None:
+                statement = statement.where(column == value)
+        if case is not None:
+            statement = statement.where(RunRow.case_name == case)
+        if run_ids is not None:
+            statement = statement.where(RunRow.id.in_(list(run_ids)))
+        return statement
+
+    def query(
+        self,
+        kind: str | None = None,
+        status: str | None = None,
+        case: str | None = None,
+        run_ids: Sequence[str] | None = None,
+        limit: int | None = None,
+        offset: int = 0,
+        order_by: str = "created",
+        descending: bool = True,
+    ) -> pd.DataFrame:
+        """One row per run (``QUERY_COLUMNS``) plus one column per metric of the returned runs."""
+        if order_by not in ORDER_COLUMNS:
+            raise InputError(
+                "order_by", f"unknown column {order_by!r}", f"use {list(ORDER_COLUMNS)}"
+            )
+        column = ORDER_COLUMNS[order_by]
+        statement = self._filtered(
+            select(
+                RunRow.id.label("run_id"), RunRow.kind, RunRow.status, RunRow.case_name,
+                RunRow.created, RunRow.message, RunRow.parent, RunRow.key,
+            ),
+            kind, status, case, run_ids,
+        )  # fmt: skip
+        statement = statement.order_by(column.desc() if descending else column.asc(), RunRow.id)
+        statement = statement.offset(offset).limit(limit)
+        with self._reading() as connection:
+            runs = connection.execute(statement).all()
+            ids = [row.run_id for row in runs]
+            metrics = []
+            for start in range(0, len(ids), 500):
+                metrics += connection.execute(
+                    select(MetricRow.run_id, MetricRow.name, MetricRow.value).where(
+                        MetricRow.run_id.in_(ids[start : start + 500])
+                    )
+                ).all()
+        frame = pd.DataFrame([tuple(row) for row in runs], columns=list(QUERY_COLUMNS))
+        frame["created"] = pd.to_datetime(frame["created"].map(_utc), utc=True)
+        if metrics:
+            table = pd.DataFrame(metrics, columns=["run_id", "name", "value"])
+            wide = table.pivot(index="run_id", columns="name", values="value").astype(float)
+            frame = frame.join(wide, on="run_id")
+        return frame
+
+    def count(self, kind: str | None = None, status: str | None = None, case: str | None = None):
+        statement = self._filtered(
+            select(func.count()).select_from(RunRow), kind, status, case, None
+        )
+        with self._reading() as connection:
+            return int(connection.scalar(statement))
+
+    def find_key(self, key: str) -> str | None:
+        """The newest finished run (status not in ``UNFINISHED``) with this key, or None."""
+        statement = (
+            select(RunRow.id)
+            .where(RunRow.key == key, RunRow.status.not_in(UNFINISHED))
+            .order_by(RunRow.created.desc())
+            .limit(1)
+        )
+        with self._reading() as connection:
+            return connection.scalar(statement)
+
+    def close(self) -> None:
+        self.engine.dispose()
+
+
+def _finite_or_none(value) -> float | None:
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def _utc(value):
+    if isinstance(value, datetime) and value.tzinfo is None:
+        return value.replace(tzinfo=UTC)
+    return value
+
+
+def open_store(url: str | None = None) -> Store:
+    """The store at ``url`` (None: ``$WORKBENCH_DB``, else ``sqlite:///workbench.db``), migrated."""
+    return Store(connect_engine(url))
