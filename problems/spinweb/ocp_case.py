@@ -44,8 +44,12 @@ class WebOCPCase:
     solver: SolverSpec
     guess_switch_time: float
 
+    #: SI units of the states and the control, for axis titles.
+    units = {"omega": "rad/s", "alpha": "rad", "alpha_dot": "rad/s", "torque": "N m"}
+
     def summary(self, solution: Solution) -> dict[str, Any]:
-        """Web figures for the JSON summary: switch time, torque peak, dense ω_min."""
+        """Web figures for the JSON summary: switch time, torque peak, dense ω_min, and the
+        minimum-principle check of the torque against its switching function."""
         dense_omega = []
         for phase in solution.phases:
             t = np.linspace(phase.t0, phase.tf, 20 * phase.mesh.total_nodes)
@@ -55,7 +59,33 @@ class WebOCPCase:
             "torque_peak": float(max(p.controls[0].max() for p in solution.phases)),
             "omega_min": float(min(values.min() for values in dense_omega)),
             "omega_min_bound": self.parameters.omega_min,
+            "switching_violation": switching_violation(solution, self.parameters.torque_bound),
         }
+
+
+def switching_violation(solution: Solution, torque_bound: float) -> float | None:
+    """Largest breach of the minimum principle by the torque, relative to 2·M_peak.
+
+    With 0 ≤ M ≤ M_max, H is minimised pointwise: ∂H/∂M ≥ 0 where M = 0, ∂H/∂M ≤ 0 where
+    M = M_max and ∂H/∂M = 0 in between (∂H/∂M = 2M + λᵀ f_M for the ∫M² costs). A value near
+    zero says the costates and the torque agree; None when no costates were decoded.
+    """
+    if any(phase.switching is None for phase in solution.phases):
+        return None
+    torque = np.concatenate([phase.controls[0] for phase in solution.phases])
+    gradient = np.concatenate([phase.switching[0] for phase in solution.phases])
+    scale = max(2.0 * float(torque.max()), 1e-300)
+    at_zero = torque <= 1e-6 * torque_bound
+    at_max = torque >= (1 - 1e-6) * torque_bound
+    inside = ~(at_zero | at_max)
+    breaches = np.concatenate(
+        [
+            np.maximum(-gradient[at_zero], 0),
+            np.maximum(gradient[at_max], 0),
+            np.abs(gradient[inside]),
+        ]
+    )
+    return float(breaches.max() / scale) if breaches.size else 0.0
 
 
 def is_web_ocp(data: Mapping[str, Any]) -> bool:

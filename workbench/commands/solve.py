@@ -16,6 +16,7 @@ from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
 from solvers import BACKENDS
 from workbench.errors import InputError
 from workbench.ocp.casefile import load_case_data, read_toml
+from workbench.ps.figures import solution_figure
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solution import MeshIteration
 from workbench.ps.solve import solve
@@ -61,6 +62,9 @@ def register(app: typer.Typer) -> None:
         ),
         as_json: bool = typer.Option(False, "--json", help="print one JSON object on stdout"),
         quiet: bool = typer.Option(False, help="no progress on stderr"),
+        plot: Path | None = typer.Option(
+            None, help="write plotly figures (trajectories, costates, convergence) to FILE.html"
+        ),
     ) -> None:
         """Solve an optimal control case file (LGL pseudospectral, IPOPT by default)."""
         try:
@@ -72,9 +76,10 @@ def register(app: typer.Typer) -> None:
             if is_web_ocp(data):
                 web_case = load_web_ocp(data, str(case))
                 problem, solver_spec, extra = web_case.problem, web_case.solver, web_case.summary
+                units = web_case.units
             else:
                 problem, spec = load_case_data(data, str(case))
-                solver_spec, extra = spec.solver, None
+                solver_spec, extra, units = spec.solver, None, None
             settings = solver_spec.options()
             settings.update(solver=solver, refine=refine, verbose=not quiet)
             if tol is not None:
@@ -96,6 +101,9 @@ def register(app: typer.Typer) -> None:
         summary = solution.summary()
         if extra is not None and solution.phases:
             summary.update(extra(solution))
+        if plot is not None and solution.phases:
+            solution_figure(solution, units).write_html(plot, include_plotlyjs=True)
+            typer.echo(f"figures written to {plot}", err=True)
         if as_json:
             typer.echo(json.dumps(_clean(summary)))
         else:

@@ -4,7 +4,9 @@ Costates follow from the defect multipliers ν (IPOPT's Lagrangian f + νᵀg). 
 [X_i − X_0 − duration · Σ_j B_ij f_j] / s, B the phase's integral operator (ψ_k S_ij / duration);
 stationarity with respect to the control at node j matches the continuous condition
 L_u + λᵀ f_u = 0 for λ_j = −(Bᵀν)_j / (s W_j), W_j the node's quadrature weight (the covector
-mapping of the integral LGL form).  H = L + λᵀ f at each node.
+mapping of the integral LGL form).  H = L + λᵀ f at each node, and the switching function
+∂H/∂u = L_u + λᵀ f_u (zero where a control is inside its bounds, ≥ 0 at a lower bound and ≤ 0 at
+an upper bound for a minimum).
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ def decode_phase(
     )
     if lam_g is not None and phase.states:
         solution.costates = _costates(tr, layout, lam_g)
-        solution.hamiltonian = _hamiltonian(tr, layout, solution, values)
+        solution.hamiltonian, solution.switching = _hamiltonian(tr, layout, solution, values)
     return solution
 
 
@@ -52,10 +54,12 @@ def _costates(tr: Transcription, layout: PhaseLayout, lam_g: np.ndarray) -> np.n
 
 def _hamiltonian(
     tr: Transcription, layout: PhaseLayout, solution: PhaseSolution, values: np.ndarray
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
+    """H and ∂H/∂u at the nodes."""
     functions = PhaseFunctions(tr.problem, layout.phase)
     params = np.array([values[i] for i in tr.parameter_index.values()])
     args = (solution.states, solution.controls, params, solution.node_time)
     f = functions.along(functions.dynamics, *args)
     lagrange = functions.along(functions.lagrange, *args).ravel()
-    return lagrange + np.sum(solution.costates * f, axis=0)
+    switching = functions.along(functions.control_gradient, *args, solution.costates)
+    return lagrange + np.sum(solution.costates * f, axis=0), switching

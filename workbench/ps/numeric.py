@@ -58,12 +58,26 @@ class PhaseFunctions:
             "L", [x, u, p, t], [ca.SX(value) if not isinstance(value, ca.SX) else value]
         )
 
+    @cached_property
+    def control_gradient(self) -> ca.Function:
+        """∂H/∂u = L_u + λᵀ f_u, the switching function of each control (Pontryagin)."""
+        x, u, p, t, _ = self._symbols
+        lam = ca.SX.sym("lam", x.shape[0])
+        hamiltonian = self.lagrange(x, u, p, t) + ca.dot(lam, self.dynamics(x, u, p, t))
+        return ca.Function("H_u", [x, u, p, t, lam], [ca.gradient(hamiltonian, u)])
+
     def rhs(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
         return np.asarray(self.dynamics(x, u, p, t)).ravel()
 
     def along(
-        self, function: ca.Function, x: np.ndarray, u: np.ndarray, p: np.ndarray, t: np.ndarray
+        self,
+        function: ca.Function,
+        x: np.ndarray,
+        u: np.ndarray,
+        p: np.ndarray,
+        t: np.ndarray,
+        *columns: np.ndarray,
     ) -> np.ndarray:
-        """Evaluate ``function`` at many points at once (columns of x and u)."""
+        """Evaluate ``function`` at many points at once (columns of x, u and any extras)."""
         mapped = function.map(len(t))
-        return np.asarray(mapped(x, u, np.repeat(p[:, None], len(t), axis=1), t[None, :]))
+        return np.asarray(mapped(x, u, np.repeat(p[:, None], len(t), axis=1), t[None, :], *columns))

@@ -29,6 +29,8 @@ class PhaseSolution:
     #: Costate estimates at the nodes (n_states, n_nodes) and the Hamiltonian there.
     costates: np.ndarray | None = None
     hamiltonian: np.ndarray | None = None
+    #: ∂H/∂u at the nodes (n_controls, n_nodes): the switching function of each control.
+    switching: np.ndarray | None = None
 
     @property
     def node_time(self) -> np.ndarray:
@@ -75,6 +77,9 @@ class PhaseSolution:
             for i, name in enumerate(self.state_names):
                 frame[f"costate_{name}"] = self.costates[i]
             frame["hamiltonian"] = self.hamiltonian
+        if self.switching is not None:
+            for i, name in enumerate(self.control_names):
+                frame[f"switching_{name}"] = self.switching[i]
         return pd.DataFrame(frame)
 
 
