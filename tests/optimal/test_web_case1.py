@@ -7,7 +7,7 @@ import pytest
 
 from problems.spinweb.models import MODELS, hub_coiled_initial_state
 from problems.spinweb.ocp import COIL_OFF, STRAIGHT
-from problems.spinweb.ocp_case import load_web_ocp
+from problems.spinweb.ocp_case import load_web_ocp, switching_violation
 from workbench.laws import make_law
 from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions
@@ -31,7 +31,16 @@ def test_case1_is_mesh_converged_and_verified(case1):
     assert solution.mesh_history[-1].max_error <= 1e-6
     assert solution.max_defect <= 1e-6  # re-integration with the interpolated torque
     last, previous = solution.mesh_history[-1].objective, solution.mesh_history[-2].objective
-    assert abs(last - previous) <= 1e-5 * abs(last)  # measured 2.7e-6
+    assert abs(last - previous) <= 1e-6 * abs(last)  # the case's objective_tol
+
+
+def test_torque_minimises_the_hamiltonian_pointwise(case1):
+    """Minimum principle: ∂H/∂M = 0 where 0 < M < M_max, ≥ 0 where M = 0 (decoded costates)."""
+    case, solution = case1
+    assert switching_violation(solution, case.parameters.torque_bound) < 1e-6
+    coil = solution.phase(COIL_OFF)
+    resting = coil.controls[0] <= 1e-6 * case.parameters.torque_bound
+    assert resting.sum() > 10 and np.all(coil.switching[0][resting] > 0)
 
 
 def test_optimal_torque_replayed_by_the_event_simulator_meets_the_final_conditions(case1):

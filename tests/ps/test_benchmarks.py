@@ -55,6 +55,18 @@ def test_bryson_denham_after_refinement():
     assert dense["x"].max() <= 1 / 9 + 1e-5  # between nodes: within the mesh tolerance
 
 
+def test_objective_tolerance_adds_a_confirmation_pass():
+    """With objective_tol the mesh is accepted only once J settled between two passes."""
+    problem, spec = load_case(BENCHMARKS / "bryson_denham.toml")
+    problem.phases[0].mesh = Mesh.uniform(2, 4)
+    plain = solve(problem, SolveOptions(**spec.solver.options()))
+    settled = solve(problem, SolveOptions(**(spec.solver.options() | {"objective_tol": 1e-7})))
+    assert len(settled.mesh_history) > len(plain.mesh_history)
+    last, previous = (item.objective for item in settled.mesh_history[-1:-3:-1])
+    assert abs(last - previous) <= 1e-7 * abs(last)
+    assert settled.objective == pytest.approx(4.0, rel=1e-6)
+
+
 def test_double_integrator_bang_bang():
     solution = _solve("double_integrator")
     assert -solution.objective == pytest.approx(0.25, rel=1e-6)

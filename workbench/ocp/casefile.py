@@ -107,6 +107,7 @@ class SolverSpec(_Strict):
 
     solver: str | None = None
     mesh_tol: float | None = Field(None, gt=0)
+    objective_tol: float | None = Field(None, gt=0)
     nlp_tol: float | None = Field(None, gt=0)
     max_mesh_iterations: int | None = Field(None, ge=1)
     max_segments: int | None = Field(None, ge=1)

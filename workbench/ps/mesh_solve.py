@@ -28,6 +28,9 @@ class SolveOptions:
     guess: str = "auto"
     refine: bool = True
     mesh_tol: float = 1e-6
+    #: Also require the objective to change by at most this much (relative) between the last two
+    #: passes; None accepts the first mesh within ``mesh_tol``.
+    objective_tol: float | None = None
     max_mesh_iterations: int = 12
     max_segments: int = 200
     max_nodes: int = 3000

@@ -7,8 +7,11 @@ of some state or control carry more than ``SMOOTHNESS`` of its coefficient mass:
 an active constraint switching on) is halved.  A smooth one of degree N gets
 P = ⌈log(e/tol) / log N⌉ more degrees if that stays within ``max_degree``; otherwise it is split
 into max(⌈(N + P)/N_min⌉, 2) equal segments of degree N_min.  Refinement stops when every
-segment is within tolerance, or with status ``not_converged`` and a message naming the limit
-reached (passes, segments, nodes).
+segment is within tolerance (and, with ``objective_tol``, the objective changed by less than that
+between the last two passes; a pass that meets the error tolerance but not the objective one is
+followed by a confirmation pass on a mesh refined to a tenth of the tolerance, or one degree
+higher everywhere), or with status ``not_converged`` and a message naming the limit reached
+(passes, segments, nodes).
 """
 
 from __future__ import annotations
@@ -50,14 +53,17 @@ def segment_tail(phase: PhaseSolution, k: int) -> float:
     return worst
 
 
-def refine_mesh(phase: PhaseSolution, errors: np.ndarray, options: SolveOptions) -> Mesh:
-    """The next mesh of one phase given its segment errors."""
+def refine_mesh(
+    phase: PhaseSolution, errors: np.ndarray, options: SolveOptions, tol: float | None = None
+) -> Mesh:
+    """The next mesh of one phase given its segment errors (tolerance ``options.mesh_tol``)."""
     mesh = phase.mesh
+    tol = options.mesh_tol if tol is None else tol
     fractions, degrees = [mesh.fractions[0]], []
     for k, degree in enumerate(mesh.degrees):
         a, b = mesh.fractions[k], mesh.fractions[k + 1]
         error = errors[k]
-        if error <= options.mesh_tol:
+        if error <= tol:
             fractions.append(b)
             degrees.append(degree)
             continue
@@ -65,7 +71,7 @@ def refine_mesh(phase: PhaseSolution, errors: np.ndarray, options: SolveOptions)
             fractions.extend([0.5 * (a + b), b])
             degrees.extend([degree, degree])
             continue
-        ratio = error / options.mesh_tol if math.isfinite(error) else 1e6
+        ratio = error / tol if math.isfinite(error) else 1e6
         increase = max(1, math.ceil(math.log(ratio) / math.log(max(degree, 2))))
         if degree + increase <= options.max_degree:
             fractions.append(b)
@@ -76,6 +82,25 @@ def refine_mesh(phase: PhaseSolution, errors: np.ndarray, options: SolveOptions)
         degrees.extend([options.min_degree] * pieces)
     fractions[-1] = 1.0
     return Mesh(tuple(float(f) for f in fractions), tuple(degrees))
+
+
+def confirmation_mesh(phase: PhaseSolution, errors: np.ndarray, options: SolveOptions) -> Mesh:
+    """A finer mesh to confirm that the objective has settled: refined to a tenth of the
+    tolerance, or (when every segment is already there) one degree higher everywhere."""
+    mesh = refine_mesh(phase, errors, options, tol=0.1 * options.mesh_tol)
+    if mesh != phase.mesh:
+        return mesh
+    return Mesh(mesh.fractions, tuple(min(n + 1, options.max_degree) for n in mesh.degrees))
+
+
+def objective_settled(history: list[MeshIteration], tol: float | None) -> bool:
+    """Whether the objective changed by at most ``tol`` (relative) over the last two passes."""
+    if tol is None:
+        return True
+    if len(history) < 2:
+        return False
+    last, previous = history[-1].objective, history[-2].objective
+    return abs(last - previous) <= tol * max(abs(last), 1e-300)
 
 
 def _record(index: int, solution: Solution, max_error: float) -> MeshIteration:
@@ -123,13 +148,15 @@ def refine(
         history.append(_record(index, solution, max_error))
         if progress is not None:
             progress(history[-1])
-        if max_error <= options.mesh_tol:
+        within = max_error <= options.mesh_tol
+        if within and objective_settled(history, options.objective_tol):
             status, message = (
                 "optimal",
                 f"{solution.message}; mesh converged to {max_error:.2e} in {index + 1} passes",
             )
             break
-        meshes = {name: refine_mesh(solution.phase(name), errors[name], options) for name in meshes}
+        next_mesh = confirmation_mesh if within else refine_mesh
+        meshes = {name: next_mesh(solution.phase(name), errors[name], options) for name in meshes}
         segments = sum(m.segments for m in meshes.values())
         nodes = sum(m.total_nodes for m in meshes.values())
         if segments > options.max_segments or nodes > options.max_nodes:
