@@ -1,0 +1,228 @@
+"""Case files for the dashboard: the catalogue, the editable fields and server-side validation.
+
+Validation goes through the same loaders as the CLI (``workbench simulate``, ``solve``, ``fe``):
+:func:`validate_case` returns their one-line :class:`~workbench.errors.InputError`, and
+:func:`field_for_error` finds the form field the error names.  User text is only ever parsed as a
+TOML value (:func:`problems.spinweb.cases.parse_value`), never evaluated.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import copy
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from problems.spinweb.cases import case_from_dict, parse_value
+from problems.spinweb.ocp import OCPSection
+from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
+from problems.spinweb.parameters import WebParameters
+from workbench.errors import InputError
+from workbench.fe.case import fe_section
+from workbench.ocp.casefile import load_case_data
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE_FOLDERS = (ROOT / "problems" / "cases", ROOT / "problems" / "benchmarks")
+#: Largest accepted upload (bytes of TOML); case files are a few kB.
+MAX_UPLOAD_BYTES = 64 * 1024
+SOURCE = "case"
+
+#: Schema fields offered in the form even when the file leaves them at their default
+#: (bounds and cost weights of the web problem).
+SCHEMA_EXTRAS = {"parameters": WebParameters, "ocp": OCPSection}
+
+#: Kind of case -> the run kinds that fit it (first one is the default).
+RUN_KINDS_FOR = {
+    "web-ocp": ("solve", "fit", "robust"),
+    "benchmark-ocp": ("solve",),
+    "fe": ("fe", "simulate"),
+    "physics": ("simulate", "robust"),
+}
+
+
+def case_kind(data: dict[str, Any]) -> str:
+    """ "web-ocp", "benchmark-ocp", "fe" or "physics" (which loader validates it)."""
+    if is_web_ocp(data):
+        return "web-ocp"
+    if "phase" in data:
+        return "benchmark-ocp"
+    if "fe" in data:
+        return "fe"
+    return "physics"
+
+
+def case_name(data: dict[str, Any]) -> str:
+    """The case's name (``[case].name`` or the benchmark's top-level ``name``)."""
+    meta = data.get("case", {})
+    return str(meta.get("name") or data.get("name") or "unnamed")
+
+
+def validate_case(data: dict[str, Any]) -> InputError | None:
+    """The CLI loader's error for this case, or None when it is valid."""
+    try:
+        kind = case_kind(data)
+        if kind == "web-ocp":
+            load_web_ocp(data, SOURCE)
+        elif kind == "benchmark-ocp":
+            load_case_data(copy.deepcopy(data), SOURCE)
+        elif kind == "fe":
+            physics = {key: value for key, value in data.items() if key != "fe"}
+            case_from_dict(physics, CASE_FOLDERS[0])
+            fe_section(data["fe"])
+        else:
+            case_from_dict(data, CASE_FOLDERS[0])
+    except InputError as error:
+        return error
+    return None
+
+
+def catalogue() -> dict[str, Path]:
+    """Case files shipped with the workbench: "folder/name.toml" -> path."""
+    files = {}
+    for folder in CASE_FOLDERS:
+        for path in sorted(folder.glob("*.toml")):
+            files[f"{folder.name}/{path.name}"] = path
+    return files
+
+
+def read_catalogue_case(label: str) -> dict[str, Any]:
+    """Parse a catalogued case file (InputError for an unknown label)."""
+    files = catalogue()
+    if label not in files:
+        raise InputError("case file", f"unknown case {label!r}", "choose one from the list")
+    return tomllib.loads(files[label].read_text(encoding="utf-8"))
+
+
+def parse_upload(contents: str, filename: str) -> dict[str, Any]:
+    """A dcc.Upload data URL as a parsed TOML case (size-limited; InputError when bad)."""
+    _, _, encoded = (contents or "").partition(",")
+    if len(encoded) > MAX_UPLOAD_BYTES * 4 // 3 + 4:
+        raise InputError(filename, f"larger than {MAX_UPLOAD_BYTES // 1024} kB", "upload a case")
+    try:
+        raw = base64.b64decode(encoded, validate=True)
+        text = raw.decode("utf-8")
+        return tomllib.loads(text)
+    except (binascii.Error, UnicodeDecodeError):
+        raise InputError(filename, "not a UTF-8 text file", "upload a TOML case file") from None
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(filename, f"invalid TOML: {error}", "fix the file") from None
+
+
+# --- the editable fields ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Field:
+    """One editable scalar of a case: its path in the TOML data and its current text."""
+
+    path: str  # "parameters/web_mass/value", "phase/0/states/x/initial"
+    label: str
+    text: str
+    is_text: bool  # the value is a string (expressions, names): kept as typed
+    placeholder: str = ""
+
+    @property
+    def section(self) -> str:
+        return self.path.split("/")[0]
+
+
+def _as_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def _walk(node: Any, path: list[str]) -> list[tuple[list[str], Any]]:
+    if isinstance(node, dict):
+        items = []
+        for key, value in node.items():
+            items += _walk(value, [*path, str(key)])
+        return items
+    if isinstance(node, list) and node and all(isinstance(item, dict) for item in node):
+        items = []
+        for index, value in enumerate(node):
+            items += _walk(value, [*path, str(index)])
+        return items
+    return [(path, node)]
+
+
+def _label(path: list[str]) -> str:
+    parts = path[:-1] if path[-1] == "value" else path
+    return ".".join(parts[1:]) or parts[0]
+
+
+def editable_fields(data: dict[str, Any]) -> list[Field]:
+    """Every scalar of the case (``source``/``note`` annotations excepted), plus schema extras."""
+    fields = []
+    for path, value in _walk(data, []):
+        if len(path) < 2 or path[-1] in {"source", "note"} or isinstance(value, list | dict):
+            continue
+        fields.append(Field("/".join(path), _label(path), _as_text(value), isinstance(value, str)))
+    present = {tuple(field.path.split("/")[:2]) for field in fields}
+    if case_kind(data) == "web-ocp":
+        for section, schema in SCHEMA_EXTRAS.items():
+            for name, info in schema.model_fields.items():
+                annotation = str(info.annotation)
+                numeric = "float" in annotation or "int" in annotation
+                if section in data and (section, name) not in present and numeric:
+                    default = "" if info.default is None else _as_text(info.default)
+                    fields.append(Field(f"{section}/{name}", name, "", False, default))
+    return fields
+
+
+def _split(path: str) -> list[str | int]:
+    return [int(part) if part.isdigit() else part for part in path.split("/")]
+
+
+def apply_edits(data: dict[str, Any], edits: dict[str, tuple[str, bool]]) -> dict[str, Any]:
+    """A copy of ``data`` with each path set from its text (blank text removes the entry).
+
+    Text of a string field stays text; anything else is read as a TOML value (number, bool,
+    array); text that is not one stays text, so the validator names the field.
+    """
+    out = copy.deepcopy(data)
+    for path, (text, is_text) in edits.items():
+        parts = _split(path)
+        node: Any = out
+        for part in parts[:-1]:
+            if isinstance(node, dict):
+                node = node.setdefault(part, {})
+            else:
+                node = node[part]
+        text = (text or "").strip()
+        if not text:
+            if isinstance(node, dict):
+                node.pop(parts[-1], None)
+            continue
+        node[parts[-1]] = text if is_text else parse_value(text)
+    return out
+
+
+_TOKEN = re.compile(r"[A-Za-z_][A-Za-z_0-9]*|\d+")
+
+
+def field_for_error(error: InputError, fields: list[Field]) -> str | None:
+    """The path of the field an error names (longest matching prefix), None if none does."""
+    where = error.where.removeprefix(f"{SOURCE}: ")
+    for field in fields:  # "phase NAME.x" -> "phase[i].x"
+        parts = field.path.split("/")
+        if len(parts) == 3 and parts[0] == "phase" and parts[2] == "name":
+            where = where.replace(f"phase {field.text}.", f"phase[{parts[1]}].")
+    tokens = _TOKEN.findall(where.removeprefix("--set "))
+    best, best_length = None, 1
+    for field in fields:
+        parts = field.path.split("/")
+        if parts[-1] == "value":
+            parts = parts[:-1]
+        length = 0
+        for mine, theirs in zip(parts, tokens, strict=False):
+            if mine != theirs:
+                break
+            length += 1
+        if length > best_length:
+            best, best_length = field.path, length
+    return best

@@ -1,0 +1,141 @@
+"""Plotly figures of stored runs: time histories overlaid, events marked, units on every axis.
+
+A run's trajectories come from its :class:`~workbench.store.RunRecord`: a solve has one frame
+per phase (columns t, omega, alpha, alpha_dot, M, hamiltonian, ...), a simulation one
+"simulation" frame (t, omega, alpha, alpha_dot, torque, L, tension, power, regime), a fit its
+"closed_loop" and "optimal" frames, an FE run its history (t, omega, torque, ...).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+import pandas as pd
+import plotly.graph_objects as go
+from plotly.colors import qualitative
+from plotly.subplots import make_subplots
+
+#: Quantity -> (column names it may have, axis title with unit).
+QUANTITIES = {
+    "omega": (("omega",), "ω [rad/s]"),
+    "alpha": (("alpha", "phi"), "α [rad]"),
+    "alpha_dot": (("alpha_dot", "phi_dot"), "α̇ [rad/s]"),
+    "L": (("L", "length"), "L [m]"),
+    "torque": (("torque", "M"), "M [N m]"),
+    "power": (("power",), "P = Mω [W]"),
+    "tension": (("tension", "max_tension"), "nN [N]"),
+}
+COLORS = qualitative.Plotly
+LAYOUT = {"template": "plotly_white", "font": {"size": 13}, "margin": {"l": 70, "r": 20, "t": 60}}
+
+
+def column(frame: pd.DataFrame, quantity: str) -> pd.Series | None:
+    """The frame's column for a quantity (power derived as M ω when absent), None if missing."""
+    for name in QUANTITIES[quantity][0]:
+        if name in frame:
+            return frame[name]
+    if quantity == "power":
+        torque, omega = column(frame, "torque"), column(frame, "omega")
+        if torque is not None and omega is not None:
+            return torque * omega
+    return None
+
+
+def series_of(record) -> list[tuple[str, pd.DataFrame]]:
+    """(label, frame) of each time history of a run that has a time column ``t``."""
+    return [(name, frame) for name, frame in record.trajectories.items() if "t" in frame]
+
+
+def event_times(record) -> list[tuple[float, str]]:
+    """(t, label) of the phase switch and the events of a run."""
+    events: list[tuple[float, str]] = []
+    switch = record.metrics.get("switch_time")
+    if switch is not None and np.isfinite(switch):
+        events.append((float(switch), "phase switch"))
+    for event in record.payload.get("events", []) or []:
+        if isinstance(event, dict) and "t" in event:
+            events.append((float(event["t"]), str(event.get("kind", "event"))))
+    if not events:
+        for _, frame in series_of(record):
+            if "regime" in frame and len(frame) > 1:
+                regime = frame["regime"].astype(str).to_numpy()
+                changes = np.flatnonzero(regime[1:] != regime[:-1]) + 1
+                events += [(float(frame["t"].iloc[i]), f"→ {regime[i]}") for i in changes]
+    return events
+
+
+def label_of(record) -> str:
+    return f"{record.case_name} {record.kind} {str(record.run_id)[:8]}"
+
+
+def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -> go.Figure:
+    """The chosen quantities against time, one row each, every run and history overlaid."""
+    wanted = list(quantities or QUANTITIES)
+    present = [
+        q
+        for q in wanted
+        if any(column(frame, q) is not None for r in records for _, frame in series_of(r))
+    ]
+    rows = present or ["omega"]
+    fig = make_subplots(rows=len(rows), cols=1, shared_xaxes=True, vertical_spacing=0.03)
+    dashes = ("solid", "dash", "dot", "dashdot")
+    for index, record in enumerate(records):
+        color = COLORS[index % len(COLORS)]
+        for number, (name, frame) in enumerate(series_of(record)):
+            for row, quantity in enumerate(rows, start=1):
+                values = column(frame, quantity)
+                if values is None:
+                    continue
+                fig.add_scatter(
+                    x=frame["t"],
+                    y=values,
+                    mode="lines",
+                    line={"color": color, "dash": dashes[number % len(dashes)]},
+                    name=f"{label_of(record)} · {name}",
+                    legendgroup=f"{record.run_id}-{name}",
+                    showlegend=row == 1 or quantity == rows[0],
+                    row=row,
+                    col=1,
+                )
+        for t, text in event_times(record):
+            fig.add_vline(x=t, line={"color": color, "dash": "dot", "width": 1})
+            font = {"size": 10, "color": color}
+            fig.add_annotation(
+                x=t, y=1.0, yref="paper", text=text, showarrow=False, font=font, textangle=-90
+            )
+    for row, quantity in enumerate(rows, start=1):
+        fig.update_yaxes(title_text=QUANTITIES[quantity][1], row=row, col=1)
+    fig.update_xaxes(title_text="t [s]", row=len(rows), col=1)
+    fig.update_layout(
+        height=max(320, 210 * len(rows)),
+        title="Time histories (dotted lines: phase switch and events)",
+        legend={"orientation": "h", "y": -0.08},
+        **LAYOUT,
+    )
+    return fig
+
+
+def hamiltonian_figure(record) -> go.Figure:
+    """H(t) of a solve per phase (constant for an autonomous problem with free switch)."""
+    fig = go.Figure()
+    for name, frame in series_of(record):
+        if "hamiltonian" in frame:
+            fig.add_scatter(x=frame["t"], y=frame["hamiltonian"], mode="lines+markers", name=name)
+    fig.update_layout(
+        title=f"Hamiltonian of {label_of(record)}",
+        xaxis_title="t [s]",
+        yaxis_title="H [N² m² = cost rate]",
+        height=320,
+        **LAYOUT,
+    )
+    return fig
+
+
+def curve_figure(title: str, x_title: str, y_title: str, curves: dict[str, tuple]) -> go.Figure:
+    """Named (x, y) curves on one axis, markers on the points."""
+    fig = go.Figure()
+    for name, (x, y) in curves.items():
+        fig.add_scatter(x=list(x), y=list(y), mode="lines+markers", name=name)
+    fig.update_layout(title=title, xaxis_title=x_title, yaxis_title=y_title, height=340, **LAYOUT)
+    return fig

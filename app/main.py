@@ -1,0 +1,47 @@
+"""Build the Dash app: the store it reads, the background-job manager, the pages.
+
+``create_app(db_url)`` is what ``workbench serve`` runs and what the browser tests start.  Pages
+live one per module in :mod:`app.pages` and register themselves with ``dash.register_page``;
+long runs are background callbacks executed by a diskcache manager (a separate process per job).
+"""
+
+from __future__ import annotations
+
+import importlib
+import tempfile
+from pathlib import Path
+
+import diskcache
+from dash import Dash, DiskcacheManager
+
+from . import store_access
+from .layout import frame
+
+PAGE_MODULES = ("cases", "run", "runs", "trajectories", "laws", "web", "export")
+_APP: dict[str, Dash] = {}
+
+
+def create_app(db_url: str | None = None, cache_dir: str | Path | None = None) -> Dash:
+    """The dashboard on the store at ``db_url`` (None: ``$WORKBENCH_DB`` or the default file).
+
+    Dash keeps pages and callbacks in module-level registries, so one process holds one app:
+    a second call re-targets the store and returns the same app.
+    """
+    store_access.configure(db_url)
+    if "app" in _APP:
+        return _APP["app"]
+    cache = diskcache.Cache(str(cache_dir or Path(tempfile.gettempdir()) / "workbench-dash-jobs"))
+    app = Dash(
+        __name__,
+        use_pages=True,
+        pages_folder="",
+        assets_folder=str(Path(__file__).parent / "assets"),
+        background_callback_manager=DiskcacheManager(cache),
+        suppress_callback_exceptions=True,
+        title="Spin-web workbench",
+    )
+    for name in PAGE_MODULES:
+        importlib.import_module(f"app.pages.{name}")
+    app.layout = frame
+    _APP["app"] = app
+    return app

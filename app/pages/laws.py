@@ -1,0 +1,151 @@
+"""Laws: fitted parameters and validation metrics of fit runs, robustness success rate with its
+95 % interval and the margin curves of robust runs, torque and power requirement curves."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import dash
+from dash import Input, Output, callback, dcc, html
+
+from workbench.errors import InputError
+
+from ..figures import column, curve_figure, label_of, overlay_figure
+from ..layout import run_options, split_ids, table
+from ..records import load_records, recent_runs
+
+LAW_KINDS = ("fit", "robust")
+MARGIN_AXES = {"delay": "actuator delay [s]", "scale": "M̂ scale factor [-]"}
+
+
+def layout(runs: str | None = None, **_query) -> html.Div:
+    chosen = split_ids(runs)
+    return html.Div(
+        [
+            html.H2("Laws"),
+            html.Div(
+                [
+                    html.Label("Fit and robustness runs"),
+                    dcc.Dropdown(
+                        id="laws-runs",
+                        options=run_options(recent_runs(chosen, LAW_KINDS)),
+                        value=chosen,
+                        multi=True,
+                    ),
+                ],
+                className="panel",
+            ),
+            html.Div(id="laws-content"),
+        ]
+    )
+
+
+dash.register_page(__name__, path="/laws", title="Laws", name="Laws", layout=layout)
+
+
+def margin_points(axis: str, items: Any) -> tuple[list[float], list[float]]:
+    """(x, success rate) of a margin curve: a list of {axis|value, success_rate} or of pairs."""
+    xs, ys = [], []
+    for item in items or []:
+        if isinstance(item, Mapping):
+            x = item.get(axis, item.get("value"))
+            y = item.get("success_rate", item.get("rate"))
+        else:
+            x, y = item[0], item[1]
+        xs.append(float(x))
+        ys.append(float(y))
+    return xs, ys
+
+
+def _parameter_rows(payload: Mapping[str, Any]) -> list[dict[str, Any]]:
+    units = payload.get("units", {}) or {}
+    sensitivity = payload.get("sensitivity", {}) or {}
+    rows = []
+    for name, value in (payload.get("parameters", {}) or {}).items():
+        row = {"parameter": name, "value": value, "unit": units.get(name, "")}
+        if isinstance(sensitivity, Mapping) and name in sensitivity:
+            row["sensitivity"] = sensitivity[name]
+        rows.append(row)
+    return rows
+
+
+def _fit_panel(record) -> html.Div:
+    payload = record.payload
+    validation = payload.get("validation", {}) or {}
+    metrics = [{"metric": k, "value": v} for k, v in {**validation, **record.metrics}.items()
+               if not isinstance(v, Mapping | Sequence) or isinstance(v, str)]  # fmt: skip
+    curves = [overlay_figure([record], ("omega", "torque", "power"))]
+    return html.Div(
+        [
+            html.H3(f"Fitted law {payload.get('law', '?')} · {label_of(record)}"),
+            html.P(f"{record.status}: {record.message}", className="muted"),
+            html.Div(
+                [
+                    html.Div(
+                        [html.H4("Parameters"), table(_parameter_rows(payload))], className="column"
+                    ),
+                    html.Div([html.H4("Validation"), table(metrics)], className="column"),
+                ],
+                className="row",
+            ),  # fmt: skip
+            html.H4("Torque and power requirement (closed loop against the optimal solution)"),
+            *[dcc.Graph(figure=figure) for figure in curves],
+            html.P(_peaks(record), className="muted"),
+        ],
+        className="panel fit-panel",
+    )
+
+
+def _peaks(record) -> str:
+    parts = []
+    for name, frame in record.trajectories.items():
+        torque, power = column(frame, "torque"), column(frame, "power")
+        if torque is not None and power is not None and len(frame):
+            parts.append(f"{name}: peak torque {torque.abs().max():.4g} N m, "
+                         f"peak power {power.abs().max():.4g} W")  # fmt: skip
+    return "; ".join(parts)
+
+
+def _robust_panel(record) -> html.Div:
+    payload = record.payload
+    rate, interval = payload.get("success_rate"), payload.get("ci95") or [None, None]
+    headline = "success rate: not available"
+    if rate is not None:
+        low, high = interval
+        headline = f"success rate {100 * rate:.1f} %"
+        if low is not None and high is not None:
+            headline += f" (95 % interval {100 * low:.1f} – {100 * high:.1f} %)"
+    graphs = []
+    for axis, title in MARGIN_AXES.items():
+        xs, ys = margin_points(axis, (payload.get("margins", {}) or {}).get(axis))
+        if xs:
+            graphs.append(dcc.Graph(figure=curve_figure(
+                f"Success versus {axis}", title, "success rate [-]", {label_of(record): (xs, ys)}
+            ), className="column"))  # fmt: skip
+    return html.Div(
+        [
+            html.H3(f"Robustness of law {payload.get('law', '?')} · {label_of(record)}"),
+            html.P(headline, className="robust-rate"),
+            html.P(f"{record.status}: {record.message}", className="muted"),
+            html.Div(graphs, className="row"),
+        ],
+        className="panel robust-panel",
+    )
+
+
+@callback(Output("laws-content", "children"), Input("laws-runs", "value"))
+def show_laws(run_ids):
+    try:
+        records = load_records(run_ids or [])
+    except InputError as error:
+        return html.Span(str(error), className="status-bad")
+    panels = []
+    for record in records:
+        if record.kind == "fit":
+            panels.append(_fit_panel(record))
+        elif record.kind == "robust":
+            panels.append(_robust_panel(record))
+        else:
+            panels.append(html.P(f"{label_of(record)} is a {record.kind} run, not a law"))
+    return panels or html.P("Choose fit or robustness runs above.", className="muted")

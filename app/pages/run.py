@@ -1,0 +1,125 @@
+"""Run: launch a solve, simulate, fit, robust or FE job on the current case as a background
+callback (diskcache manager: a separate process), with progress and cancel; the record is stored
+and opens in the run view (Trajectories, or Web for an FE run, Laws for fit and robust)."""
+
+from __future__ import annotations
+
+import json
+from urllib.parse import urlencode
+
+import dash
+from dash import Input, Output, State, callback, dcc, html, no_update
+
+from workbench.errors import InputError
+from workbench.store import RUN_KINDS
+
+from ..casework import RUN_KINDS_FOR
+from ..store_access import fresh_store
+
+#: Where a stored run of each kind opens.
+VIEW_OF = {"fe": "/web", "fit": "/laws", "robust": "/laws"}
+
+
+def layout(**_query) -> html.Div:
+    return html.Div(
+        [
+            html.H2("Run"),
+            html.Div(
+                [
+                    html.Div(id="run-case", className="muted"),
+                    html.Label("Kind of run"),
+                    dcc.RadioItems(
+                        id="run-kind", options=list(RUN_KINDS), value="simulate", inline=True
+                    ),  # fmt: skip
+                    html.Label('Options (JSON object, e.g. {"t_end": 60})'),
+                    dcc.Textarea(id="run-options", value="{}", style={"width": "100%"}),
+                    html.Div(
+                        [
+                            html.Button("Launch", id="run-launch", n_clicks=0),
+                            html.Button("Cancel", id="run-cancel", n_clicks=0, disabled=True),
+                        ],
+                        style={"margin": "0.5rem 0"},
+                    ),
+                    html.Progress(id="run-progress", value="0", max="100"),
+                    html.Div(id="run-progress-text", className="muted"),
+                    html.Div(id="run-result"),
+                ],
+                className="panel",
+            ),
+        ]
+    )
+
+
+dash.register_page(__name__, path="/run", title="Run", name="Run", layout=layout)
+
+
+@callback(
+    Output("run-case", "children"),
+    Output("run-kind", "value"),
+    Input("current-case", "data"),
+)
+def show_case(current):
+    if not current:
+        return "No current case: choose one on the Cases page.", no_update
+    state = "valid" if current.get("valid") else f"invalid: {current.get('message')}"
+    kinds = RUN_KINDS_FOR.get(current.get("kind"), ("simulate",))
+    return f"Current case: {current['name']} ({current['kind']}, {state})", kinds[0]
+
+
+def parse_options(text: str) -> dict:
+    """The options box as a JSON object (json.loads; never evaluated)."""
+    try:
+        options = json.loads(text or "{}")
+    except json.JSONDecodeError as error:
+        raise InputError("options", f"not JSON: {error.msg}", 'write e.g. {"t_end": 60}') from None
+    if not isinstance(options, dict):
+        raise InputError("options", "must be a JSON object", 'write e.g. {"t_end": 60}')
+    return options
+
+
+def launch_job(kind: str, current: dict, options: dict, progress) -> tuple[str, object]:
+    """Run the job, store its record (success or failure alike); (run id, record)."""
+    from workbench.jobs import run_job
+
+    record = run_job(kind, current["data"], options, progress=progress, source=current["label"])
+    return fresh_store().save(record), record
+
+
+@callback(
+    Output("run-result", "children"),
+    Output("navigate", "href"),
+    Input("run-launch", "n_clicks"),
+    State("run-kind", "value"),
+    State("run-options", "value"),
+    State("current-case", "data"),
+    background=True,
+    running=[
+        (Output("run-launch", "disabled"), True, False),
+        (Output("run-cancel", "disabled"), False, True),
+    ],
+    cancel=[Input("run-cancel", "n_clicks")],
+    progress=[Output("run-progress", "value"), Output("run-progress-text", "children")],
+    prevent_initial_call=True,
+)
+def run_case(set_progress, _clicks, kind, options_text, current):
+    if not current:
+        return html.Span("Choose a case on the Cases page.", className="status-bad"), no_update
+    if not current.get("valid"):
+        return html.Span(f"✘ {current['message']}", className="status-bad"), no_update
+    try:
+        options = parse_options(options_text)
+    except InputError as error:
+        return html.Span(f"✘ {error}", className="status-bad"), no_update
+
+    def progress(fraction: float, text: str) -> None:
+        set_progress((str(round(100 * max(0.0, min(1.0, fraction)))), text))
+
+    set_progress(("0", f"starting {kind} of {current['name']}"))
+    run_id, record = launch_job(kind, current, options, progress)
+    view = VIEW_OF.get(kind, "/trajectories")
+    summary = html.Div(
+        [f"{kind} {record.status}: {record.message} — ", dcc.Link(f"open run {run_id[:8]}",
+                                                                   href=f"{view}?runs={run_id}")],
+        id="run-done",
+    )  # fmt: skip
+    return summary, f"{view}?{urlencode({'runs': run_id})}"

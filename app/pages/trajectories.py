@@ -1,0 +1,77 @@
+"""Trajectories (the run view): ω, α, α̇, L, M, power and tension of the chosen runs overlaid,
+phase switch and events marked; a solve's convergence table and Hamiltonian."""
+
+from __future__ import annotations
+
+import dash
+from dash import Input, Output, callback, dcc, html
+
+from workbench.errors import InputError
+
+from ..figures import hamiltonian_figure, overlay_figure
+from ..layout import run_options, split_ids, table
+from ..records import load_records, recent_runs
+
+
+def layout(runs: str | None = None, **_query) -> html.Div:
+    chosen = split_ids(runs)
+    return html.Div(
+        [
+            html.H2("Trajectories"),
+            html.Div(
+                [
+                    html.Label("Runs to overlay"),
+                    dcc.Dropdown(
+                        id="trajectory-runs",
+                        options=run_options(recent_runs(chosen)),
+                        value=chosen,
+                        multi=True,
+                    ),
+                ],
+                className="panel",
+            ),
+            html.Div(id="trajectory-summary", className="panel"),
+            dcc.Graph(id="trajectory-figure", config={"displaylogo": False}),
+            html.Div(id="trajectory-solve"),
+        ]
+    )
+
+
+dash.register_page(
+    __name__, path="/trajectories", title="Trajectories", name="Trajectories", layout=layout
+)
+
+
+def _summary(records) -> list:
+    rows = []
+    for record in records:
+        row = {"run": str(record.run_id)[:8], "case": record.case_name, "kind": record.kind,
+               "status": record.status, "message": record.message}  # fmt: skip
+        row.update({name: value for name, value in sorted(record.metrics.items())})
+        rows.append(row)
+    return [table(rows, "trajectory-table")] if rows else [html.Span("Choose runs above.")]
+
+
+def _solve_details(record) -> list:
+    convergence = record.payload.get("convergence") or []
+    parts = [html.H3(f"Solve {str(record.run_id)[:8]}: convergence and Hamiltonian")]
+    if convergence:
+        parts.append(table(convergence))
+    if any("hamiltonian" in frame for frame in record.trajectories.values()):
+        parts.append(dcc.Graph(figure=hamiltonian_figure(record)))
+    return [html.Div(parts, className="panel")]
+
+
+@callback(
+    Output("trajectory-summary", "children"),
+    Output("trajectory-figure", "figure"),
+    Output("trajectory-solve", "children"),
+    Input("trajectory-runs", "value"),
+)
+def show_runs(run_ids):
+    try:
+        records = load_records(run_ids or [])
+    except InputError as error:
+        return html.Span(str(error), className="status-bad"), overlay_figure([]), []
+    solves = [part for r in records if r.kind == "solve" for part in _solve_details(r)]
+    return _summary(records), overlay_figure(records), solves

@@ -1,0 +1,23 @@
+"""``workbench serve``: the Dash dashboard on the results store (localhost by default)."""
+
+from __future__ import annotations
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("serve")
+    def serve_command(
+        host: str = typer.Option("127.0.0.1", help="interface to listen on (localhost only)"),
+        port: int = typer.Option(8050, min=1, max=65535, help="TCP port"),
+        db: str | None = typer.Option(
+            None, help="store URL (default: $WORKBENCH_DB, else sqlite:///workbench.db)"
+        ),
+        debug: bool = typer.Option(False, help="Dash debug mode (reloader, error pop-ups)"),
+    ) -> None:
+        """Serve the dashboard: cases, runs, trajectories, laws, FE web, exports."""
+        from app.main import create_app
+
+        dashboard = create_app(db)
+        typer.echo(f"workbench dashboard on http://{host}:{port}/", err=True)
+        dashboard.run(host=host, port=port, debug=debug)
