@@ -10,6 +10,7 @@ import typer
 from rich.console import Console
 
 from workbench.errors import InputError
+from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
 def _parse_settings(items: list[str]) -> dict:
@@ -40,53 +41,59 @@ def fe_command(
         Path | None,
         typer.Option("--compare", help="also run the analytical model; write the figure (HTML)"),
     ] = None,
+    db: DbOption = None,
+    no_store: NoStoreOption = False,
+    force: ForceOption = False,
 ) -> None:
-    """Run the FE web of CASE.toml; exit 0 when finished, 1 if it diverged, 2 on bad input."""
-    from workbench.fe.case import load_fe_case
-    from workbench.fe.run import run_case
+    """Run the FE web of CASE.toml; exit 0 when finished, 1 if it diverged, 2 on bad input.
+
+    ``--frames`` and ``--compare`` need the in-memory results, so they always recompute."""
+    from workbench.jobs.fe import fe_case_data
 
     err = Console(stderr=True)
     try:
         settings = _parse_settings(set_ or [])
         if t_end is not None:
             settings["fe.t_end"] = t_end
-        loaded = load_fe_case(case, law, settings)
-        model = loaded.model()
+        data = fe_case_data(case, law, settings)
+        launched = launch(
+            "fe",
+            data,
+            {"compare": compare_html is not None},
+            db=db,
+            store=not no_store,
+            force=force,
+            source=str(case),
+            need_objects=frames is not None or compare_html is not None,
+            progress=lambda _fraction, text: err.print(text),
+            show_progress=True,
+        )
     except InputError as error:
         typer.echo(f"error: {error}", err=True)
         raise typer.Exit(2) from None
-    err.print(
-        f"FE web: {model.n_nodes} nodes, {model.n_bars} bars, law {loaded.physics.law.name!r}"
-    )
-    result = run_case(loaded, progress=True)
-    why = "0.9 · min L_e/c" + (
-        f", reduced for damping β = {model.damping_beta:g} s" if model.damping_beta else ""
-    )
-    err.print(f"Δt = {result.dt:.6g} s ({why}), {result.steps} steps")
-    summary = dict(result.summary)
+    record = launched.record
+    summary = record.payload["summary"]
+    beta = summary.get("damping_beta")
+    why = "0.9 · min L_e/c" + (f", reduced for damping β = {beta:g} s" if beta else "")
+    err.print(f"Δt = {record.payload['dt']:.6g} s ({why}), {record.payload['steps']} steps")
     if compare_html is not None:
-        from workbench.fe.compare import compare, comparison_figure
+        from workbench.fe.compare import comparison_figure
 
-        with err.status("analytical model"):
-            analytical = loaded.physics.run()
-        p = loaded.physics.parameters
-        comparison = compare(analytical, result, p.hub_radius, p.omega_0)
-        comparison_figure(comparison, loaded.name).write_html(compare_html)
-        summary["omega_difference"] = comparison.max_omega_difference
-        summary["tip_radius_difference"] = comparison.max_tip_radius_difference
-        summary["comparison"] = comparison.message
+        comparison_figure(launched.objects["comparison"], record.case_name).write_html(compare_html)
     if frames is not None:
         from workbench.fe.animation import animation_figure
 
-        animation_figure(model, result).write_html(frames)
+        objects = launched.objects
+        animation_figure(objects["model"], objects["result"]).write_html(frames)
     if as_json:
-        typer.echo(json.dumps(summary))
+        typer.echo(json.dumps({**summary, "run_id": record.run_id}))
     else:
-        typer.echo(f"status: {result.status} ({result.message})")
+        typer.echo(f"status: {record.status} ({record.message})")
         for key, value in summary.items():
             if key not in ("status", "message"):
                 typer.echo(f"{key}: {value:.6g}" if isinstance(value, float) else f"{key}: {value}")
-    if result.status == "diverged":
+    launched.finish()
+    if record.status == "diverged":
         raise typer.Exit(1)
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from dataclasses import asdict
 from pathlib import Path
 
 import typer
@@ -11,12 +10,11 @@ from rich.console import Console
 from rich.progress import Progress
 
 from workbench.errors import InputError
+from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.shells.benchmarks import BENCHMARKS
 from workbench.shells.elements import ELEMENTS
 
 DEFAULT_DENSITIES = (4, 8, 16)  # as workbench.shells.course, imported lazily (numba, scipy)
-
-JSON_FIELDS = ("benchmark", "element", "density", "normalised", "mean", "ci95_low", "ci95_high")
 
 
 def _split(values: list[str] | None, default) -> tuple[str, ...]:
@@ -33,10 +31,6 @@ def _densities(values: list[str] | None) -> tuple[int, ...]:
         raise InputError(
             "--densities", f"{', '.join(texts)} are not integers", "use 4,8,16"
         ) from None
-
-
-def _clean(value):
-    return None if isinstance(value, float) and value != value else value
 
 
 def register(app: typer.Typer) -> None:
@@ -58,40 +52,46 @@ def register(app: typer.Typer) -> None:
         unstructured: bool = typer.Option(False, "--gmsh", help="add one gmsh mesh per density"),
         as_json: bool = typer.Option(False, "--json", help="print records as JSON"),
         plot: Path = typer.Option(None, "--plot", help="write a plotly HTML figure"),
+        db: DbOption = None,
+        no_store: NoStoreOption = False,
+        force: ForceOption = False,
     ) -> None:
         """Normalised displacements per benchmark, element and density, with perturbed-mesh
-        means and 95 % intervals."""
-        from workbench.shells.course import run_obstacle_course
+        means and 95 % intervals.  ``--json`` prints the records list; the run id goes to stderr."""
+        from workbench.jobs.shells import course_result
 
         err = Console(stderr=True)
         try:
-            chosen_densities = _densities(densities)
             chosen = dict(
-                benchmarks=_split(benchmarks, BENCHMARKS),
-                elements=_split(elements, ELEMENTS),
-                densities=chosen_densities,
+                benchmarks=list(_split(benchmarks, BENCHMARKS)),
+                elements=list(_split(elements, ELEMENTS)),
+                densities=list(_densities(densities)),
                 meshes=meshes,
                 fraction=fraction,
                 seed=seed,
                 unstructured=unstructured,
                 workers=workers,
             )
-            steps = len(chosen["benchmarks"]) * len(chosen_densities)
+            steps = len(chosen["benchmarks"]) * len(chosen["densities"])
             with Progress(console=err, transient=True) as progress:
                 task = progress.add_task("obstacle course", total=steps)
-                result = run_obstacle_course(
-                    **chosen,
-                    progress=lambda text: progress.update(task, advance=1, description=text),
+                launched = launch(
+                    "shells",
+                    {},
+                    chosen,
+                    db=db,
+                    store=not no_store,
+                    force=force,
+                    progress=lambda fraction, text: progress.update(
+                        task, completed=fraction * steps, description=text
+                    ),
                 )
         except InputError as error:
             err.print(f"error: {error}")
             raise typer.Exit(2) from None
+        result = course_result(launched.record)
         if as_json:
-            records = [
-                {k: _clean(v) for k, v in asdict(r).items() if k in JSON_FIELDS}
-                for r in result.records
-            ]
-            typer.echo(json.dumps(records, indent=1))
+            typer.echo(json.dumps(launched.record.payload["records"], indent=1))
         else:
             from workbench.shells.report import course_table
 
@@ -106,6 +106,7 @@ def register(app: typer.Typer) -> None:
 
             course_figure(result).write_html(plot)
             err.print(f"figure written to {plot}")
+        launched.finish()
         if result.status != "ok":
             raise typer.Exit(1)
 

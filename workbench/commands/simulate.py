@@ -10,6 +10,7 @@ import typer
 from rich.console import Console
 
 from workbench.errors import InputError
+from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
 def _parse_settings(items: list[str]) -> dict:
@@ -36,38 +37,46 @@ def simulate_command(
         bool, typer.Option("--json", help="print one JSON object on stdout")
     ] = False,
     csv: Annotated[Path | None, typer.Option("--csv", help="write the time histories")] = None,
+    db: DbOption = None,
+    no_store: NoStoreOption = False,
+    force: ForceOption = False,
 ) -> None:
     """Simulate CASE.toml; exit 0 when the run finished, 1 if it diverged, 2 on bad input."""
-    from problems.spinweb.cases import load_case
+    from problems.spinweb.cases import apply_overrides, read_case_file
 
     err = Console(stderr=True)
     try:
         settings = _parse_settings(set_ or [])
         if t_end is not None:
             settings["simulation.t_end"] = t_end
-        loaded = load_case(case, law, settings)
-        with err.status(f"simulating {case.name} with law {loaded.law.name!r}"):
-            result = loaded.run()
+        data = apply_overrides(read_case_file(case), law, settings)
+        law_name = data.get("law", {}).get("name", "none")
+        with err.status(f"simulating {case.name} with law {law_name!r}"):
+            launched = launch(
+                "simulate", data, {}, db=db, store=not no_store, force=force, source=str(case)
+            )
     except InputError as error:
         typer.echo(f"error: {error}", err=True)
         raise typer.Exit(2) from None
+    record = launched.record
     if csv is not None:
-        frame = result.to_dataframe()
+        frame = record.trajectories["simulation"]
         angle = "alpha" if "alpha" in frame else "phi"
         columns = ["t", "omega", angle, f"{angle}_dot", "torque", "L", "regime"]
         frame[columns].to_csv(csv, index=False)
-    summary = result.summary()
+    summary = record.payload["summary"]
     if as_json:
-        typer.echo(json.dumps(summary))
+        typer.echo(json.dumps({**summary, "run_id": record.run_id}))
     else:
-        typer.echo(f"status: {result.status} ({result.message})")
+        typer.echo(f"status: {record.status} ({record.message})")
         for key in ("t_end", "omega_min", "omega_final", "alpha_final", "torque_peak"):
             typer.echo(f"{key}: {summary[key]:.6g}")
         for key in ("power_peak", "angular_momentum_final"):
             typer.echo(f"{key}: {summary[key]:.6g}")
-        for event in result.events:
-            typer.echo(f"  t = {event.t:10.4f} s  {event.kind:13s} {event.detail}")
-    if result.status == "diverged":
+        for event in summary["events"]:
+            typer.echo(f"  t = {event['t']:10.4f} s  {event['kind']:13s} {event['detail']}")
+    launched.finish()
+    if record.status == "diverged":
         raise typer.Exit(1)
 
 

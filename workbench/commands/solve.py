@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 from contextlib import contextmanager
@@ -12,14 +11,11 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
-from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
 from solvers import BACKENDS
 from workbench.errors import InputError
-from workbench.ocp.casefile import load_case_data, read_toml
+from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.ps.figures import solution_figure
-from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solution import MeshIteration
-from workbench.ps.solve import solve
 
 EXIT_CODES = {"optimal": 0, "infeasible": 1, "not_converged": 1, "error": 1}
 
@@ -38,17 +34,6 @@ def stdout_to_stderr():
         os.close(saved)
 
 
-def _clean(value):
-    """JSON-safe: NaN/inf become null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_clean(v) for v in value]
-    return value
-
-
 def register(app: typer.Typer) -> None:
     @app.command("solve")
     def solve_command(
@@ -65,57 +50,55 @@ def register(app: typer.Typer) -> None:
         plot: Path | None = typer.Option(
             None, help="write plotly figures (trajectories, costates, convergence) to FILE.html"
         ),
+        db: DbOption = None,
+        no_store: NoStoreOption = False,
+        force: ForceOption = False,
     ) -> None:
         """Solve an optimal control case file (LGL pseudospectral, IPOPT by default)."""
+        console = Console(stderr=True, quiet=quiet)
+
+        def report(item: MeshIteration) -> None:
+            console.print(
+                f"mesh pass {item.iteration}: {item.segments} segments, {item.nodes} nodes, "
+                f"objective {item.objective:.10g}, error {item.max_error:.2e}"
+            )
+
         try:
-            if solver not in BACKENDS:
-                raise InputError(
-                    "--solver", f"unknown solver '{solver}'", f"choose one of {', '.join(BACKENDS)}"
-                )
-            data = read_toml(case)
-            if is_web_ocp(data):
-                web_case = load_web_ocp(data, str(case))
-                problem, solver_spec, extra = web_case.problem, web_case.solver, web_case.summary
-                units = web_case.units
-            else:
-                problem, spec = load_case_data(data, str(case))
-                solver_spec, extra, units = spec.solver, None, None
-            settings = solver_spec.options()
-            settings.update(solver=solver, refine=refine, verbose=not quiet)
-            if tol is not None:
-                settings["mesh_tol"] = tol
-            options = SolveOptions(**settings)
-            console = Console(stderr=True, quiet=quiet)
-
-            def report(item: MeshIteration) -> None:
-                console.print(
-                    f"mesh pass {item.iteration}: {item.segments} segments, {item.nodes} nodes, "
-                    f"objective {item.objective:.10g}, error {item.max_error:.2e}"
-                )
-
             with stdout_to_stderr():
-                solution = solve(problem, options, progress=report)
+                launched = launch(
+                    "solve",
+                    case,
+                    {"solver": solver, "tol": tol, "refine": refine},
+                    db=db,
+                    store=not no_store,
+                    force=force,
+                    need_objects=plot is not None,
+                    verbose=not quiet,
+                    mesh_report=report,
+                )
         except InputError as error:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(2) from None
-        summary = solution.summary()
-        if extra is not None and solution.phases:
-            summary.update(extra(solution))
-        if plot is not None and solution.phases:
+        record = launched.record
+        summary, metrics = record.payload["summary"], record.metrics
+        solution = launched.objects.get("solution")
+        if plot is not None and solution is not None and solution.phases:
+            units = launched.objects["case"].units
             solution_figure(solution, units).write_html(plot, include_plotlyjs=True)
             typer.echo(f"figures written to {plot}", err=True)
         if as_json:
-            typer.echo(json.dumps(_clean(summary)))
+            typer.echo(json.dumps({**summary, "run_id": record.run_id}))
         else:
-            typer.echo(f"{solution.problem}: {solution.status} ({solution.message})")
+            typer.echo(f"{summary['problem']}: {record.status} ({record.message})")
             typer.echo(
-                f"objective {solution.objective:.12g}, max defect {solution.max_defect:.2e}, "
-                f"{solution.iterations} iterations, setup {solution.setup_seconds:.3f} s, "
-                f"solve {solution.solve_seconds:.3f} s"
+                f"objective {metrics['objective']:.12g}, max defect {metrics['max_defect']:.2e}, "
+                f"{metrics['iterations']:.0f} iterations, setup {metrics['setup_seconds']:.3f} s, "
+                f"solve {metrics['solve_seconds']:.3f} s"
             )
             for phase in summary["phases"]:
                 typer.echo(
                     f"  phase {phase['name']}: t in [{phase['t0']:.8g}, {phase['tf']:.8g}], "
                     f"{phase['segments']} segments, {phase['nodes']} nodes"
                 )
-        raise typer.Exit(EXIT_CODES.get(solution.status, 1))
+        launched.finish()
+        raise typer.Exit(EXIT_CODES.get(record.status, 1))

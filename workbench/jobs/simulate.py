@@ -1,0 +1,55 @@
+"""The simulate job: a physics case (``problems/spinweb/cases.py``) under its feedback law."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from problems.spinweb.cases import PhysicsCase, _read_tabulated, case_from_dict
+from workbench.store import RunRecord
+from workbench.store.keys import json_safe
+
+from .common import case_folder, checked_options, scalar_metrics
+
+
+def normalise(case: dict, source: str) -> dict:
+    """Read a tabulated law's ``file`` into its ``times``/``torques`` so the case stands alone."""
+    if "file" not in case.get("law", {}):
+        return case
+    table = dict(case["law"])
+    _read_tabulated(table, case_folder(source))
+    return {**case, "law": table}
+
+
+def load(case: dict, source: str) -> PhysicsCase:
+    return case_from_dict(case, case_folder(source))
+
+
+def execute(
+    case: dict, source: str, options: dict, progress=None
+) -> tuple[RunRecord, dict[str, Any]]:
+    """Simulate; metrics are the scalar summary figures, payload the whole CLI summary."""
+    checked_options(options, {}, "simulate")
+    physics = load(case, source)
+    start = time.perf_counter()
+    if progress is not None:
+        progress(0.0, f"simulating with law {physics.law.name!r}")
+    result = physics.run()
+    summary = json_safe(result.summary())
+    record = RunRecord(
+        kind="simulate",
+        case_name=physics.name,
+        case=case,
+        options=options,
+        status=result.status,
+        message=result.message,
+        metrics=scalar_metrics(summary),
+        payload={"summary": summary},
+        trajectories={"simulation": result.to_dataframe()},
+        timings={"simulate": time.perf_counter() - start},
+    )
+    return record, {"result": result, "case": physics}
+
+
+def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
+    return execute(case, source, options, progress)[0]

@@ -1,0 +1,123 @@
+"""The solve job: an optimal-control case (a web OCP case or a generic/benchmark case file).
+
+Options: ``solver`` (NLP backend), ``tol`` (mesh tolerance, None = the case's), ``refine``.
+A warm start passes ``previous=`` a neighbouring :class:`~workbench.ps.solution.Solution`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from workbench.errors import InputError
+from workbench.store import RunRecord
+from workbench.store.keys import json_safe
+
+from .common import checked_options, scalar_metrics
+
+OPTIONS = {"solver": "ipopt", "tol": None, "refine": True}
+METRICS = ("objective", "iterations", "solve_seconds", "setup_seconds", "max_defect")
+
+
+@dataclass
+class LoadedOCP:
+    """A validated OCP case: the problem, its solver defaults, the extra summary (web cases)."""
+
+    name: str
+    problem: Any
+    solver: Any
+    extra: Any
+    units: dict[str, str] | None = None
+
+
+def load(case: dict, source: str) -> LoadedOCP:
+    from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
+    from workbench.ocp.casefile import load_case_data
+
+    if is_web_ocp(case):
+        web_case = load_web_ocp(case, source)
+        problem = web_case.problem
+        return LoadedOCP(problem.name, problem, web_case.solver, web_case.summary, web_case.units)
+    problem, spec = load_case_data(case, source)
+    return LoadedOCP(problem.name, problem, spec.solver, None)
+
+
+def check_solver(name: str) -> None:
+    from solvers import BACKENDS
+
+    if name not in BACKENDS:
+        raise InputError(
+            "--solver", f"unknown solver '{name}'", f"choose one of {', '.join(BACKENDS)}"
+        )
+
+
+def solve_options(loaded: LoadedOCP, settings: dict, verbose: bool):
+    from workbench.ps.mesh_solve import SolveOptions
+
+    values = loaded.solver.options()
+    values.update(solver=settings["solver"], refine=bool(settings["refine"]), verbose=verbose)
+    if settings["tol"] is not None:
+        values["mesh_tol"] = float(settings["tol"])
+    return SolveOptions(**values)
+
+
+def execute(
+    case: dict,
+    source: str,
+    options: dict,
+    progress=None,
+    previous=None,
+    verbose: bool = False,
+    mesh_report=None,
+) -> tuple[RunRecord, dict[str, Any]]:
+    """Solve with mesh refinement; ``mesh_report(MeshIteration)`` sees each mesh pass.
+
+    Metrics: objective, iterations, solve/setup seconds, max_defect, hamiltonian_variation and,
+    for web cases, switch_time, torque_peak, omega_min; one trajectory per phase.
+    """
+    from workbench.ps.solve import solve
+
+    settings = checked_options(options, OPTIONS, "solve")
+    check_solver(settings["solver"])
+    start = time.perf_counter()
+    loaded = load(case, source)
+    solver_options = solve_options(loaded, settings, verbose)
+    load_seconds = time.perf_counter() - start
+
+    def report(item) -> None:
+        if mesh_report is not None:
+            mesh_report(item)
+        if progress is not None:
+            fraction = item.iteration / max(solver_options.max_mesh_iterations, 1)
+            progress(min(fraction, 1.0), f"mesh pass {item.iteration}: error {item.max_error:.1e}")
+
+    solution = solve(loaded.problem, solver_options, previous=previous, progress=report)
+    summary = solution.summary()
+    if loaded.extra is not None and solution.phases:
+        summary.update(loaded.extra(solution))
+    summary = json_safe(summary)
+    metrics = scalar_metrics({k: summary[k] for k in METRICS})
+    metrics["hamiltonian_variation"] = float(solution.hamiltonian_variation())
+    metrics.update(scalar_metrics(summary, skip=set(metrics) | {"omega_min_bound"}))
+    record = RunRecord(
+        kind="solve",
+        case_name=loaded.name,
+        case=case,
+        options=options,
+        status=solution.status,
+        message=solution.message,
+        metrics=metrics,
+        payload={"summary": summary, "convergence": summary["convergence"]},
+        trajectories={phase.name: phase.dataframe() for phase in solution.phases},
+        timings={
+            "load": load_seconds,
+            "setup": solution.setup_seconds,
+            "solve": solution.solve_seconds,
+        },
+    )
+    return record, {"solution": solution, "case": loaded}
+
+
+def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
+    return execute(case, source, options, progress)[0]
