@@ -24,7 +24,16 @@ def _root() -> None:
 
 
 #: Sub-command modules in ``workbench.commands``, each with a ``register(app)`` function.
-COMMAND_MODULES: tuple[str, ...] = ("simulate", "solve", "fe", "shells", "demo", "serve")
+COMMAND_MODULES: tuple[str, ...] = (
+    "simulate",
+    "solve",
+    "fe",
+    "shells",
+    "demo",
+    "serve",
+    "runs",
+    "show",
+)
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"workbench.commands.{_name}").register(app)
