@@ -40,24 +40,33 @@ def sample_cases(
             if name not in law_fields:
                 raise InputError(f"spread.{key}", f"law {base.name!r} has no field {name!r}")
             law_samples[name] = getattr(base, name) * factor
-        elif key in WebParameters.model_fields:
-            nominal = getattr(case.parameters, key)
-            if key == "hub_inertia":
-                nominal = case.parameters.hub_inertia_value
-            if not isinstance(nominal, float):
-                raise InputError(f"spread.{key}", "only float parameters can be dispersed")
-            params_samples[key] = nominal * factor
         else:
-            raise InputError(f"spread.{key}", "not a parameter nor a law.<field>")
-    nominal = case.parameters.model_dump()
-    params = [
+            params_samples[key] = nominal_value(case.parameters, key) * factor
+    params = dispersed_parameters(case.parameters, params_samples, runs)
+    return params, {**params_samples, **{f"law.{k}": v for k, v in law_samples.items()}}
+
+
+def nominal_value(parameters: WebParameters, key: str) -> float:
+    """The nominal float value of a parameter that can be dispersed (J_hub resolved)."""
+    if key not in WebParameters.model_fields:
+        raise InputError(f"spread.{key}", "not a parameter nor a law.<field>")
+    nominal = parameters.hub_inertia_value if key == "hub_inertia" else getattr(parameters, key)
+    if not isinstance(nominal, float):
+        raise InputError(f"spread.{key}", "only float parameters can be dispersed")
+    return nominal
+
+
+def dispersed_parameters(
+    parameters: WebParameters, samples: Mapping[str, np.ndarray], runs: int
+) -> list[WebParameters]:
+    """``runs`` validated copies of ``parameters`` with the sampled values put in."""
+    nominal = parameters.model_dump()
+    return [
         web_parameters_from_table(
-            {**nominal, **{k: float(v[i]) for k, v in params_samples.items()}},
-            where=f"sample {i}",
+            {**nominal, **{k: float(v[i]) for k, v in samples.items()}}, where=f"sample {i}"
         )
         for i in range(runs)
     ]
-    return params, {**params_samples, **{f"law.{k}": v for k, v in law_samples.items()}}
 
 
 def monte_carlo(

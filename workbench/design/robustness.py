@@ -1,0 +1,275 @@
+"""Robustness of a fitted law (issue 5, item 3): seeded Monte-Carlo over the uncertainty set.
+
+A run succeeds when the hub never reverses, ω ≥ ω_floor throughout (default the web's ω_min),
+and at t_f |α| ≤ ``alpha_tolerance`` and |α̇| ≤ ``alpha_rate_tolerance``.  The success rate
+carries a 95 % Wilson interval.  Margin curves: the success rate with the delay fixed at each
+value of ``delay_grid``, and with M̂ scaled by each value of ``scale_grid``, each over the first
+``margin_samples`` samples (common random numbers, so the curves are not noisier than needed).
+
+All runs are lanes of :func:`~workbench.design.sampled_batch.run_sampled`, cut into fixed
+chunks of ``chunk`` lanes and spread over a process pool: the chunks do not depend on the number
+of workers, so results are bit-for-bit the same for any ``workers`` and any seed repeat.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel, ConfigDict, Field
+
+from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
+from problems.spinweb.parameters import WebParameters
+from workbench.errors import InputError
+from workbench.laws import FeedbackLaw
+from workbench.sim.batch import stack_constants
+
+from .sampled_batch import Controller, LaneSummary, run_sampled
+from .statistics import wilson_interval
+from .uncertainty import Samples, UncertaintySet, draw_samples, noise_sequences
+
+
+class RobustnessOptions(BaseModel):
+    """What to sample, what counts as success, the margin grids and how to run."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    samples: int = Field(200, ge=1)
+    seed: int = Field(0, ge=0)
+    uncertainty: UncertaintySet = UncertaintySet()
+    omega_floor: float | None = Field(None, ge=0, description="default: the web's ω_min")
+    alpha_tolerance: float = Field(0.05, gt=0, description="|α(t_f)| bound [rad]")
+    alpha_rate_tolerance: float = Field(0.01, gt=0, description="|α̇(t_f)| bound [rad/s]")
+    delay_grid: tuple[float, ...] = (0.0, 0.25, 0.5, 1.0, 1.5, 2.0)
+    scale_grid: tuple[float, ...] = (0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
+    margin_samples: int = Field(50, ge=1)
+    step: float = Field(0.02, gt=0, description="controller and RK4 step [s]")
+    workers: int | None = Field(None, ge=1, description="processes; default min(2, CPUs)")
+    chunk: int = Field(128, ge=1, description="lanes per batch")
+
+
+@dataclass
+class RobustnessReport:
+    """Success rate with its 95 % CI, hub-reversal rate, margin curves and the per-run table."""
+
+    status: str
+    message: str
+    law: str
+    parameters: dict[str, float]
+    success_rate: float
+    ci95: tuple[float, float]
+    reversal_rate: float
+    reversal_ci95: tuple[float, float]
+    margins: dict[str, list[dict[str, float]]]
+    table: pd.DataFrame = field(repr=False)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        return self.table
+
+    def summary(self) -> dict:
+        return {
+            "law": self.law,
+            "parameters": self.parameters,
+            "success_rate": self.success_rate,
+            "ci95": list(self.ci95),
+            "reversal_rate": self.reversal_rate,
+            "reversal_ci95": list(self.reversal_ci95),
+            "margins": self.margins,
+        }
+
+
+@dataclass(frozen=True)
+class _Chunk:
+    parameters: list[WebParameters]
+    law: FeedbackLaw
+    scale: np.ndarray
+    gain: np.ndarray
+    delay: np.ndarray
+    noise_sigma: np.ndarray
+    sample_ids: np.ndarray
+    seed: int
+    noise_period: float
+    t_end: float
+    step: float
+
+
+def _lane_law(law: FeedbackLaw, chunk: _Chunk) -> FeedbackLaw:
+    """The law with per-lane M̂ scale and, where it has one, each lane's own ω₀."""
+    fields = {f.name for f in dataclasses.fields(law)}
+    values = {"torque_max": law.torque_max * chunk.scale}
+    if "omega_0" in fields:
+        values["omega_0"] = np.array([p.omega_0 for p in chunk.parameters])
+    return dataclasses.replace(law, **values)
+
+
+def _run_chunk(chunk: _Chunk) -> LaneSummary:
+    constants = stack_constants([p.constants() for p in chunk.parameters])
+    starts = [hub_coiled_initial_state(p) for p in chunk.parameters]
+    length = int(math.ceil(chunk.t_end / chunk.noise_period)) + 1
+    controller = Controller(
+        _lane_law(chunk.law, chunk),
+        chunk.gain,
+        chunk.delay,
+        chunk.noise_sigma,
+        noise_sequences(chunk.seed, chunk.sample_ids, length),
+        chunk.noise_period,
+    )
+    x0 = np.array([x for x, _ in starts])
+    return run_sampled(
+        HUB_COILED, constants, controller, x0, [r for _, r in starts], chunk.t_end, chunk.step
+    )
+
+
+def _lanes(samples: Samples, options: RobustnessOptions) -> pd.DataFrame:
+    """One row per lane: which sample, which curve (main, delay, scale), its delay and scale."""
+    n, m = options.samples, min(options.margin_samples, options.samples)
+    rows = {"sample": [np.arange(n)], "curve": [np.full(n, "main")]}
+    rows["delay"], rows["scale"] = [samples.delay], [np.ones(n)]
+    for delay in options.delay_grid:
+        rows["sample"].append(np.arange(m))
+        rows["curve"].append(np.full(m, "delay"))
+        rows["delay"].append(np.full(m, float(delay)))
+        rows["scale"].append(np.ones(m))
+    for scale in options.scale_grid:
+        rows["sample"].append(np.arange(m))
+        rows["curve"].append(np.full(m, "scale"))
+        rows["delay"].append(samples.delay[:m])
+        rows["scale"].append(np.full(m, float(scale)))
+    return pd.DataFrame({key: np.concatenate(value) for key, value in rows.items()})
+
+
+def _check(options: RobustnessOptions) -> None:
+    for name in ("delay_grid", "scale_grid"):
+        values = getattr(options, name)
+        if not all(math.isfinite(v) and v >= 0 for v in values):
+            raise InputError(f"robust.{name}", "values must be finite and >= 0")
+    if any(v <= 0 for v in options.scale_grid):
+        raise InputError("robust.scale_grid", "M̂ scales must be > 0")
+
+
+def run_robustness(
+    law: FeedbackLaw,
+    parameters: WebParameters,
+    final_time: float,
+    options: RobustnessOptions | None = None,
+    progress: Callable[[float, str], None] | None = None,
+    label: str = "",
+) -> RobustnessReport:
+    """Monte-Carlo of ``law`` (MK-family, M̂ = ``torque_max``) on the dispersed web."""
+    options = options or RobustnessOptions()
+    _check(options)
+    samples = draw_samples(parameters, options.uncertainty, options.samples, options.seed)
+    lanes = _lanes(samples, options)
+    ids = lanes["sample"].to_numpy()
+    chunks = [
+        _Chunk(
+            [samples.parameters[i] for i in ids[start : start + options.chunk]],
+            law,
+            lanes["scale"].to_numpy()[start : start + options.chunk],
+            samples.gain[ids[start : start + options.chunk]],
+            lanes["delay"].to_numpy()[start : start + options.chunk],
+            samples.noise_sigma[ids[start : start + options.chunk]],
+            ids[start : start + options.chunk],
+            options.seed,
+            options.uncertainty.noise_period,
+            final_time,
+            options.step,
+        )
+        for start in range(0, len(lanes), options.chunk)
+    ]
+    summaries = _map(chunks, options.workers, progress)
+    floor = parameters.omega_min if options.omega_floor is None else options.omega_floor
+    outcome = _outcomes(summaries, floor, options)
+    table = pd.concat([lanes, outcome], axis=1)
+    return _report(law, label, table, samples, options)
+
+
+def _map(chunks: Sequence[_Chunk], workers: int | None, progress) -> list[LaneSummary]:
+    workers = workers or min(2, os.cpu_count() or 1)
+    results: list[LaneSummary] = []
+    if workers == 1 or len(chunks) == 1:
+        for index, chunk in enumerate(chunks):
+            results.append(_run_chunk(chunk))
+            if progress:
+                progress((index + 1) / len(chunks), f"{index + 1}/{len(chunks)} batches")
+        return results
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for index, result in enumerate(pool.map(_run_chunk, chunks)):
+            results.append(result)
+            if progress:
+                progress((index + 1) / len(chunks), f"{index + 1}/{len(chunks)} batches")
+    return results
+
+
+def _outcomes(summaries: list[LaneSummary], floor: float, options) -> pd.DataFrame:
+    def joined(name):
+        return np.concatenate([getattr(s, name) for s in summaries])
+
+    final = np.concatenate([s.final_state for s in summaries])
+    status = joined("status")
+    omega_min = joined("omega_min")
+    success = (
+        (status == "ok")
+        & (omega_min >= floor)
+        & (np.abs(final[:, 1]) <= options.alpha_tolerance)
+        & (np.abs(final[:, 2]) <= options.alpha_rate_tolerance)
+    )
+    return pd.DataFrame(
+        {
+            "status": status,
+            "omega_min": omega_min,
+            "omega_final": final[:, 0],
+            "alpha_final": final[:, 1],
+            "alpha_dot_final": final[:, 2],
+            "straight_time": joined("straight_time"),
+            "torque_peak": joined("torque_peak"),
+            "reversed": status == "hub_reversed",
+            "success": success,
+        }
+    )
+
+
+def _rate(flags: np.ndarray) -> tuple[float, tuple[float, float]]:
+    count, runs = int(np.count_nonzero(flags)), int(flags.size)
+    return (count / runs if runs else math.nan), wilson_interval(count, runs)
+
+
+def _curve(table: pd.DataFrame, curve: str, column: str) -> list[dict[str, float]]:
+    rows = []
+    part = table[table["curve"] == curve]
+    for value, group in part.groupby(column, sort=True):
+        rate, (low, high) = _rate(group["success"].to_numpy())
+        reversal, _ = _rate(group["reversed"].to_numpy())
+        rows.append(
+            {
+                column: float(value),
+                "success_rate": rate,
+                "ci95_low": low,
+                "ci95_high": high,
+                "reversal_rate": reversal,
+                "runs": int(len(group)),
+            }
+        )
+    return rows
+
+
+def _report(law, label, table, samples: Samples, options) -> RobustnessReport:
+    main = table[table["curve"] == "main"].reset_index(drop=True)
+    main = pd.concat([samples.table(), main.drop(columns=["delay"])], axis=1)
+    rate, ci = _rate(main["success"].to_numpy())
+    reversal, reversal_ci = _rate(main["reversed"].to_numpy())
+    margins = {"delay": _curve(table, "delay", "delay"), "scale": _curve(table, "scale", "scale")}
+    parameters = {k: float(v) for k, v in law.parameters().items() if isinstance(v, int | float)}
+    message = (
+        f"{options.samples} samples (seed {options.seed}): success {rate:.3f} "
+        f"[{ci[0]:.3f}, {ci[1]:.3f}], hub reversal {reversal:.3f}"
+    )
+    return RobustnessReport(
+        "ok", message, label or law.name, parameters, rate, ci, reversal, reversal_ci, margins, main
+    )
