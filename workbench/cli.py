@@ -33,6 +33,9 @@ COMMAND_MODULES: tuple[str, ...] = (
     "serve",
     "runs",
     "show",
+    "fit",
+    "robust",
+    "export",
 )
 
 for _name in COMMAND_MODULES:

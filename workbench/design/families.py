@@ -9,11 +9,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
+from problems.spinweb.parameters import WebParameters
 from workbench.errors import InputError
 from workbench.laws import FeedbackLaw, make_law
 
@@ -43,18 +44,27 @@ class LawFamily:
     names: tuple[str, ...]
     lower: tuple[float, ...]
     upper: tuple[float, ...]
-    fixed: Callable[[ReferenceTrajectory], dict[str, float]]
+    fixed_values: Callable[[WebParameters, Mapping[str, float]], dict[str, float]]
     start: Callable[[ReferenceTrajectory], tuple[float, ...]]
+
+    def fixed(self, reference: ReferenceTrajectory) -> dict[str, float]:
+        """The law fields that are not fitted, for the reference's web."""
+        return self.fixed_values(reference.parameters, reference.fixed)
 
     def build(self, theta, reference: ReferenceTrajectory) -> FeedbackLaw:
         """The law with free parameters ``theta`` (InputError on NaN or out-of-range values)."""
+        return self.law_for(theta, reference.parameters, reference.fixed)
+
+    def law_for(
+        self, theta, parameters: WebParameters, extra: Mapping[str, float] | None = None
+    ) -> FeedbackLaw:
+        """The law for ``parameters`` (``extra``: fixed spool rates) with free ``theta``."""
         values = [float(v) for v in np.asarray(theta, dtype=float)]
         for name, value in zip(self.names, values, strict=True):
             if not np.isfinite(value):
                 raise InputError(f"parameters.{name}", f"must be finite (got {value!r})")
-        return make_law(
-            self.law_name, **self.fixed(reference), **dict(zip(self.names, values, strict=True))
-        )
+        fixed = self.fixed_values(parameters, extra or {})
+        return make_law(self.law_name, **fixed, **dict(zip(self.names, values, strict=True)))
 
     def units(self) -> dict[str, str]:
         return {name: UNITS[name] for name in self.names}
@@ -74,21 +84,21 @@ def _release_start(reference: ReferenceTrajectory) -> tuple[float, float, float]
     return peak, max(release, 1e-3), max(ramp, 1e-3)
 
 
-def _omega_0(reference: ReferenceTrajectory) -> dict[str, float]:
-    return {"omega_0": reference.parameters.omega_0}
+def _omega_0(parameters: WebParameters, extra: Mapping[str, float]) -> dict[str, float]:
+    return {"omega_0": parameters.omega_0}
 
 
-def _spool_fixed(reference: ReferenceTrajectory) -> dict[str, float]:
-    missing = [k for k in ("slow_rate", "fast_rate") if k not in reference.fixed]
+def _nothing(parameters: WebParameters, extra: Mapping[str, float]) -> dict[str, float]:
+    return {}
+
+
+def _spool_fixed(parameters: WebParameters, extra: Mapping[str, float]) -> dict[str, float]:
+    missing = [k for k in ("slow_rate", "fast_rate") if k not in extra]
     if missing:
         raise InputError(
             f"spool reference.{missing[0]}", "unknown pay-out rate", "fit to a spool run"
         )
-    return {
-        k: reference.fixed[k]
-        for k in ("slow_rate", "fast_rate", "rate_gain")
-        if k in reference.fixed
-    }
+    return {k: extra[k] for k in ("slow_rate", "fast_rate", "rate_gain") if k in extra}
 
 
 FAMILIES: dict[str, LawFamily] = {
@@ -121,7 +131,7 @@ FAMILIES: dict[str, LawFamily] = {
             ("torque_max", "omega_f"),
             (0.0, 1e-3),
             (np.inf, np.inf),
-            lambda r: {},
+            _nothing,
             lambda r: (_peak(r), r.parameters.omega_f),
         ),
         LawFamily(

@@ -39,8 +39,12 @@ class LaneSummary:
 def _rates(model: HybridModel, names, codes, y, torque, p) -> np.ndarray:
     x = [y[:, i] for i in range(model.size)]
     u = [torque]
+    present = np.flatnonzero(np.bincount(codes, minlength=len(names)))
+    if len(present) == 1:  # the common case: every lane in one regime
+        rates = model.regimes[names[present[0]]].rhs(x, u, p, NUMPY)
+        return np.column_stack(np.broadcast_arrays(*rates))
     out = np.zeros_like(y)
-    for index in np.unique(codes):
+    for index in present:
         rates = model.regimes[names[index]].rhs(x, u, p, NUMPY)
         mask = codes == index
         out[mask] = np.column_stack(np.broadcast_arrays(*rates))[mask]
@@ -134,7 +138,7 @@ def _switch(model, names, codes, y, y_new, torque, p, dt, status, done) -> np.nd
     """Lanes whose step crossed a guard of their regime: step onto it, snap, switch, finish."""
     x_old = [y[:, i] for i in range(model.size)]
     x_new = [y_new[:, i] for i in range(model.size)]
-    for index in np.unique(codes):
+    for index in np.flatnonzero(np.bincount(codes, minlength=len(names))):
         lane = (codes == index) & ~done
         for guard in model.regimes[names[index]].guards:
             g0 = guard.function(x_old, p, NUMPY) * guard.direction

@@ -1,0 +1,125 @@
+"""``workbench fit CASE_OR_RUN --law NAME``: fit a feedback law to an optimal solution."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from workbench.errors import InputError
+from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.store.keys import json_safe
+
+
+def _fit_inputs(target: str, law: str, mode: str, db: str | None):
+    """(case dict, options, source, extra) for a .toml case path or a stored solve run id."""
+    from workbench.ocp.casefile import read_toml
+
+    options = {"law": law, "mode": mode}
+    if target.endswith(".toml"):
+        return read_toml(Path(target)), options, target, {}
+    from workbench.design.reference import from_record
+    from workbench.store import open_store
+
+    store = open_store(db)
+    try:
+        record = store.load(target)
+    finally:
+        store.close()
+    reference = from_record(record)
+    options["solve_run_id"] = record.run_id
+    return record.case, options, f"run {record.run_id}", {"reference": reference}
+
+
+def number(value) -> str:
+    """A metric for the text output (None: not available)."""
+    return "n/a" if value is None or value != value else f"{value:.6g}"
+
+
+def _print(summary: dict) -> None:
+    typer.echo(f"law: {summary['law']} ({summary['mode']} fit; {summary['message']})")
+    typer.echo("parameters:")
+    for name, value in summary["parameters"].items():
+        typer.echo(f"  {name} = {value:.8g} {summary['units'][name]}")
+    for name, value in summary["fixed"].items():
+        typer.echo(f"  {name} = {value:.8g} (fixed)")
+    typer.echo(f"fit_error: {number(summary['fit_error'])}")
+    typer.echo("validation:")
+    for name, value in summary["validation"].items():
+        typer.echo(f"  {name}: {number(value)}")
+
+
+def fit_command(
+    target: Annotated[str, typer.Argument(help="web OCP case (.toml) or the id of a solve run")],
+    law: Annotated[str, typer.Option("--law", help="mk, mk-power, mk-modified or spool")],
+    mode: Annotated[
+        str, typer.Option("--mode", help="curve (M(ω) fit) or closed-loop (trajectory fit)")
+    ] = "closed-loop",
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="write the law-vs-optimal figure (HTML)")
+    ] = None,
+    db: DbOption = None,
+    no_store: NoStoreOption = False,
+    force: ForceOption = False,
+) -> None:
+    """Fit LAW to an optimal solution; print its parameters, fit error and validation."""
+    from workbench.design.families import family
+    from workbench.design.pipeline import MODES
+
+    err = Console(stderr=True)
+    try:
+        family(law)
+        if mode not in MODES:
+            raise InputError("--mode", f"unknown mode {mode!r}", f"use one of {', '.join(MODES)}")
+        case, options, source, extra = _fit_inputs(target, law, mode, db)
+        with err.status(f"fitting {law} ({mode}) to {source}"):
+            launched = launch(
+                "fit",
+                case,
+                options,
+                db=db,
+                store=not no_store,
+                force=force,
+                source=source,
+                need_objects=figure is not None,
+                **extra,
+            )
+    except InputError as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(2) from None
+    record = launched.record
+    payload = record.payload
+    summary = {
+        "law": payload["law"],
+        "mode": payload["mode"],
+        "status": record.status,
+        "message": record.message,
+        "parameters": payload["parameters"],
+        "fixed": payload["fixed"],
+        "units": payload["units"],
+        "fit_error": record.metrics["fit_error"],
+        "sensitivity": payload["sensitivity"],
+        "validation": payload["validation"],
+        "run_id": record.run_id,
+    }
+    if figure is not None:
+        from workbench.design.figures import law_comparison_figure
+
+        outcome = launched.objects["outcome"]
+        fig = law_comparison_figure(outcome.reference, {law: outcome.validation.run})
+        fig.write_html(figure)
+    if as_json:
+        typer.echo(json.dumps(json_safe(summary)))
+    else:
+        _print(summary)
+    launched.finish()
+    if record.status != "ok":
+        raise typer.Exit(1)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("fit")(fit_command)

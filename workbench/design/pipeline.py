@@ -1,0 +1,192 @@
+"""The fit pipeline: reference trajectory from a case or a stored run, fit, validate, record.
+
+``reference_from_case`` solves a web OCP case (or, for the spool law, simulates a spool physics
+case: no spool optimum exists yet, so the law is fitted to its own simulated trajectory);
+``fit_law`` runs mode (a) and, for mode "closed-loop", mode (b) from it, then the validation;
+``fit_record`` turns the outcome into a :class:`~workbench.store.RunRecord` of kind "fit".
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from workbench.errors import InputError
+from workbench.laws import SpoolHedgepethLaw, innermost
+from workbench.store import RunRecord
+
+from .closed_loop import ClosedLoopOptions, fit_closed_loop
+from .curve_fit import fit_curve
+from .families import family
+from .reference import ReferenceTrajectory, from_simulation, from_solution
+from .result import FitResult
+from .validation import ValidationReport, validate
+
+MODES = ("curve", "closed-loop")
+Progress = Callable[[float, str], None] | None
+
+
+def _tell(progress: Progress, fraction: float, text: str) -> None:
+    if progress is not None:
+        progress(fraction, text)
+
+
+def reference_from_case(
+    case: Mapping[str, Any], source: str = "case", timings: dict | None = None
+) -> ReferenceTrajectory:
+    """Solve a web OCP case, or simulate a spool physics case, as the fit's reference."""
+    from problems.spinweb.cases import case_from_dict
+    from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
+    from workbench.ps.mesh_solve import SolveOptions
+    from workbench.ps.solve import solve
+
+    started = time.perf_counter()
+    name = case.get("case", {}).get("name", "")
+    if is_web_ocp(case):
+        web_case = load_web_ocp(case, source)
+        options = SolveOptions(**{**web_case.solver.options(), "verbose": False})
+        solution = solve(web_case.problem, options)
+        if solution.status != "optimal":
+            raise InputError(
+                source, f"the OCP was not solved ({solution.status}: {solution.message})"
+            )
+        reference = from_solution(solution, web_case.parameters, name)
+    else:
+        physics = case_from_dict(case)
+        law = innermost(physics.law)
+        if physics.model.kind != "spool-coiled" or not isinstance(law, SpoolHedgepethLaw):
+            raise InputError(
+                f"{source}: [ocp]",
+                "not a web OCP case, nor a spool physics case with a spool-hedgepeth law",
+                "give a web OCP case file (problems/cases/web-case1.toml)",
+            )
+        fixed = {k: getattr(law, k) for k in ("slow_rate", "fast_rate", "rate_gain")}
+        reference = from_simulation(physics.run(), physics.parameters, name, fixed)
+    if timings is not None:
+        timings["reference"] = time.perf_counter() - started
+    return reference
+
+
+def nominal_reference(law, parameters, case_name: str = "") -> ReferenceTrajectory:
+    """The law's own closed loop on the nominal hub-coiled web (0 to t_f) as a reference."""
+    from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
+    from workbench.sim.options import SimulationOptions
+    from workbench.sim.simulate import simulate
+
+    x0, regime = hub_coiled_initial_state(parameters)
+    options = SimulationOptions(t_end=parameters.final_time, max_step=parameters.final_time / 500)
+    run = simulate(HUB_COILED, parameters.constants(), law, x0, regime, options)
+    return from_simulation(run, parameters, case_name)
+
+
+@dataclass
+class FitOutcome:
+    """Mode-(a) fit, the final fit (the same for mode "curve") and its validation."""
+
+    curve: FitResult
+    final: FitResult
+    validation: ValidationReport
+    reference: ReferenceTrajectory
+
+    @property
+    def law(self):
+        return family(self.final.law).build(list(self.final.parameters.values()), self.reference)
+
+    def summary(self) -> dict[str, Any]:
+        """What ``workbench fit --json`` prints."""
+        return {
+            "law": self.final.law,
+            "mode": self.final.mode,
+            "status": self.final.status,
+            "message": self.final.message,
+            "parameters": self.final.parameters,
+            "fixed": self.final.fixed,
+            "units": self.final.units,
+            "fit_error": self.final.fit_error,
+            "curve_fit_error": self.curve.fit_error,
+            "start_cost": self.final.start_cost,
+            "cost": self.final.cost,
+            "sensitivity": self.final.sensitivity,
+            "validation": self.validation.metrics,
+            "validation_status": self.validation.status,
+            "reference": {
+                "source": self.reference.source,
+                "run_id": self.reference.run_id,
+                "objective": self.reference.objective,
+            },
+        }
+
+
+def fit_law(
+    reference: ReferenceTrajectory,
+    law: str,
+    mode: str = "closed-loop",
+    options: ClosedLoopOptions | None = None,
+    progress: Progress = None,
+    timings: dict | None = None,
+) -> FitOutcome:
+    """Fit the family ``law`` to ``reference`` in ``mode`` and validate the result."""
+    chosen = family(law)
+    if mode not in MODES:
+        raise InputError("--mode", f"unknown mode {mode!r}", f"use one of {', '.join(MODES)}")
+    if chosen.model != reference.model:
+        raise InputError(
+            "--law",
+            f"law {law!r} runs on the {chosen.model} model, the reference is {reference.model}",
+            "pick a law of the reference's model",
+        )
+    timings = {} if timings is None else timings
+    started = time.perf_counter()
+    _tell(progress, 0.1, f"curve fit of {law}")
+    curve = fit_curve(chosen, reference)
+    final = curve
+    if mode == "closed-loop":
+        _tell(progress, 0.3, f"closed-loop fit of {law}")
+        final = fit_closed_loop(chosen, reference, list(curve.parameters.values()), options)
+    timings["fit"] = time.perf_counter() - started
+    _tell(progress, 0.9, "validation")
+    started = time.perf_counter()
+    law_object = chosen.build(list(final.parameters.values()), reference)
+    report = validate(law_object, reference)
+    timings["validate"] = time.perf_counter() - started
+    _tell(progress, 1.0, "done")
+    return FitOutcome(curve, final, report, reference)
+
+
+def fit_record(
+    outcome: FitOutcome, case: Mapping[str, Any], options: Mapping[str, Any], timings: dict
+) -> RunRecord:
+    """The "fit" RunRecord of contracts.md (trajectories "closed_loop" and "optimal")."""
+    summary = outcome.summary()
+    metrics = {k: float(v) for k, v in outcome.validation.metrics.items()}
+    metrics.update(fit_error=outcome.final.fit_error, curve_fit_error=outcome.curve.fit_error)
+    payload = {
+        key: summary[key]
+        for key in ("law", "mode", "parameters", "fixed", "units", "sensitivity", "validation")
+    }
+    payload.update(
+        start=outcome.final.start,
+        cost=outcome.final.cost,
+        start_cost=outcome.final.start_cost,
+        curve={"parameters": outcome.curve.parameters, "fit_error": outcome.curve.fit_error},
+        reference=summary["reference"],
+        validation_status=outcome.validation.status,
+    )
+    return RunRecord(
+        kind="fit",
+        case_name=outcome.reference.case_name,
+        case=dict(case),
+        options=dict(options),
+        status=outcome.final.status,
+        message=f"{outcome.final.message}; validation {outcome.validation.status}",
+        metrics=metrics,
+        payload=payload,
+        trajectories={
+            "closed_loop": outcome.validation.run.to_dataframe(),
+            "optimal": outcome.reference.dataframe(),
+        },
+        timings=dict(timings),
+        parent=outcome.reference.run_id,
+    )

@@ -1,0 +1,68 @@
+"""The fit job: fit an MK-family (or spool) law to an optimal solution and validate it.
+
+Case: a web OCP case (solved here), or a spool physics case (simulated: its trajectory is the
+reference).  Options: ``law`` (mk, mk-power, mk-modified, spool), ``mode`` ("curve" or
+"closed-loop"), ``solve_run_id`` (fit to that stored solve run instead of solving; ``db`` names
+the store), and the closed-loop cost settings of
+:class:`~workbench.design.closed_loop.ClosedLoopOptions`.  ``execute`` also takes
+``reference=`` (a :class:`~workbench.design.reference.ReferenceTrajectory` already loaded).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from workbench.errors import InputError
+from workbench.store import RunRecord
+
+from .common import checked_options
+
+OPTIONS = {
+    "law": "mk-power",
+    "mode": "closed-loop",
+    "solve_run_id": None,
+    "db": None,
+    "closed_loop": {},
+}
+
+
+def _reference(case: dict, source: str, settings: dict, timings: dict):
+    from workbench.design.pipeline import reference_from_case
+    from workbench.design.reference import from_record
+
+    if settings["solve_run_id"]:
+        from workbench.store import open_store
+
+        store = open_store(settings["db"])
+        try:
+            return from_record(store.load(settings["solve_run_id"]))
+        finally:
+            store.close()
+    return reference_from_case(case, source, timings)
+
+
+def execute(
+    case: dict, source: str, options: dict, progress=None, reference=None
+) -> tuple[RunRecord, dict[str, Any]]:
+    """Fit, validate and build the "fit" record (contracts.md)."""
+    from pydantic import ValidationError
+
+    from workbench.design.closed_loop import ClosedLoopOptions
+    from workbench.design.pipeline import fit_law, fit_record
+
+    settings = checked_options(options, OPTIONS, "fit")
+    try:
+        closed_loop = ClosedLoopOptions(**settings["closed_loop"])
+    except ValidationError as error:
+        first = error.errors()[0]
+        raise InputError(f"fit options.closed_loop.{first['loc'][0]}", first["msg"]) from None
+    timings: dict[str, float] = {}
+    if reference is None:
+        reference = _reference(case, source, settings, timings)
+    outcome = fit_law(reference, settings["law"], settings["mode"], closed_loop, progress, timings)
+    record = fit_record(outcome, case, options, timings)
+    return record, {"outcome": outcome}
+
+
+def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
+    return execute(case, source, options, progress)[0]

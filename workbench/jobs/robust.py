@@ -1,0 +1,155 @@
+"""The robust job: Monte-Carlo robustness of an MK-family law and the design aid.
+
+Which law: ``parameters`` (free parameters by name) if given; else a stored fit run
+(``fit_run_id`` in store ``db``); else the case's own [law] when it is a physics case with that
+law; else the web OCP case is solved and the law fitted (``mode``).  Options also take
+``samples``, ``seed`` and every field of
+:class:`~workbench.design.robustness.RobustnessOptions`, plus ``target`` and ``safety_margin``
+of the design aid.  Payload: law, parameters, success_rate, ci95, reversal_rate, margins
+{"delay", "scale"}, design (the recommended M̂), uncertainty.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from workbench.errors import InputError
+from workbench.store import RunRecord
+
+from .common import checked_options
+
+OPTIONS = {
+    "law": "mk-power",
+    "samples": 200,
+    "seed": 0,
+    "parameters": None,
+    "fit_run_id": None,
+    "db": None,
+    "mode": "closed-loop",
+    "target": 0.9,
+    "safety_margin": 0.25,
+    "robustness": {},
+}
+
+
+def _from_fit_record(run_id: str, db: str | None, key: str):
+    from workbench.design.families import family
+    from workbench.design.reference import from_frames, parameters_of_case
+    from workbench.store import open_store
+
+    store = open_store(db)
+    try:
+        record = store.load(run_id)
+    finally:
+        store.close()
+    if record.kind != "fit" or record.payload.get("law") != key:
+        raise InputError("--law", f"run {run_id} is not a fit of law {key!r}")
+    frame = record.trajectories["optimal"]
+    reference = from_frames([frame], parameters_of_case(record.case), case_name=record.case_name)
+    theta = list(record.payload["parameters"].values())
+    return family(key).build(theta, reference), reference
+
+
+def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
+    from problems.spinweb.ocp_case import is_web_ocp
+    from workbench.design.families import family
+    from workbench.design.pipeline import fit_law, nominal_reference, reference_from_case
+    from workbench.design.reference import parameters_of_case
+
+    key = settings["law"]
+    chosen = family(key)
+    if chosen.model != "hub-coiled":
+        raise InputError("--law", f"robustness runs cover the hub-coiled laws, not {key!r}")
+    if settings["fit_run_id"]:
+        return _from_fit_record(settings["fit_run_id"], settings["db"], key)
+    parameters = parameters_of_case(case)
+    name = case.get("case", {}).get("name", "")
+    given = settings["parameters"]
+    if given is None and not is_web_ocp(case):
+        table = dict(case.get("law", {}))
+        if table.get("name") != chosen.law_name:
+            raise InputError(
+                "--law",
+                f"the case's law is {table.get('name')!r}, not {chosen.law_name!r}",
+                "give --set parameters or a web OCP case to fit",
+            )
+        given = {n: table[n] for n in chosen.names if n in table}
+    if given is not None:
+        missing = [n for n in chosen.names if n not in given]
+        if missing:
+            raise InputError(f"parameters.{missing[0]}", f"law {key!r} needs {missing[0]}")
+        law = chosen.law_for([given[n] for n in chosen.names], parameters)
+        return law, nominal_reference(law, parameters, name)
+    reference = reference_from_case(case, source, timings)
+    outcome = fit_law(reference, key, settings["mode"], timings=timings)
+    return outcome.law, reference
+
+
+def execute(
+    case: dict, source: str, options: dict, progress=None
+) -> tuple[RunRecord, dict[str, Any]]:
+    """Run the Monte-Carlo and the design aid; build the "robust" record (contracts.md)."""
+    from pydantic import ValidationError
+
+    from workbench.design.design_aid import recommend_torque
+    from workbench.design.robustness import RobustnessOptions, run_robustness
+
+    settings = checked_options(options, OPTIONS, "robust")
+    try:
+        robust_options = RobustnessOptions(
+            samples=settings["samples"], seed=settings["seed"], **settings["robustness"]
+        )
+    except ValidationError as error:
+        first = error.errors()[0]
+        field = ".".join(str(p) for p in first["loc"])
+        raise InputError(
+            f"robust options.{field}", f"{first['msg']} (got {first['input']!r})"
+        ) from None
+    timings: dict[str, float] = {}
+    law, reference = _law_and_reference(case, source, settings, timings)
+    started = time.perf_counter()
+    report = run_robustness(
+        law, reference.parameters, reference.final_time, robust_options, progress, settings["law"]
+    )
+    timings["monte_carlo"] = time.perf_counter() - started
+    started = time.perf_counter()
+    advice = recommend_torque(law, reference, report, settings["target"], settings["safety_margin"])
+    timings["design_aid"] = time.perf_counter() - started
+    recommended = advice.torque_max_recommended
+    metrics = {
+        "success_rate": report.success_rate,
+        "ci95_low": report.ci95[0],
+        "ci95_high": report.ci95[1],
+        "reversal_rate": report.reversal_rate,
+        "torque_max": float(law.torque_max),
+        "torque_max_recommended": float("nan") if recommended is None else recommended,
+    }
+    payload = {
+        **report.summary(),
+        "design": advice.summary(),
+        "uncertainty": robust_options.uncertainty.model_dump(),
+        "criteria": {
+            "omega_floor": robust_options.omega_floor or reference.parameters.omega_min,
+            "alpha_tolerance": robust_options.alpha_tolerance,
+            "alpha_rate_tolerance": robust_options.alpha_rate_tolerance,
+        },
+    }
+    record = RunRecord(
+        kind="robust",
+        case_name=reference.case_name or case.get("case", {}).get("name", ""),
+        case=case,
+        options=options,
+        status=report.status,
+        message=f"{report.message}; {advice.message}",
+        metrics=metrics,
+        payload=payload,
+        trajectories={"samples": report.table},
+        timings=timings,
+        parent=settings["fit_run_id"],
+    )
+    return record, {"report": report, "advice": advice, "law": law, "reference": reference}
+
+
+def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
+    return execute(case, source, options, progress)[0]
