@@ -32,6 +32,8 @@ LAYOUT = {"template": "plotly_white", "font": {"size": 13}, "margin": {"l": 70, 
 
 def column(frame: pd.DataFrame, quantity: str) -> pd.Series | None:
     """The frame's column for a quantity (power derived as M ω when absent), None if missing."""
+    if quantity not in QUANTITIES:
+        return frame[quantity] if quantity in frame else None
     for name in QUANTITIES[quantity][0]:
         if name in frame:
             return frame[name]
@@ -53,9 +55,11 @@ def event_times(record) -> list[tuple[float, str]]:
     switch = record.metrics.get("switch_time")
     if switch is not None and np.isfinite(switch):
         events.append((float(switch), "phase switch"))
-    for event in record.payload.get("events", []) or []:
+    listed = record.payload.get("events") or record.payload.get("summary", {}).get("events") or []
+    for event in listed:
         if isinstance(event, dict) and "t" in event:
-            events.append((float(event["t"]), str(event.get("kind", "event"))))
+            text = event.get("regime") if event.get("kind") == "regime" else event.get("kind")
+            events.append((float(event["t"]), str(text or "event")))
     if not events:
         for _, frame in series_of(record):
             if "regime" in frame and len(frame) > 1:
@@ -63,6 +67,22 @@ def event_times(record) -> list[tuple[float, str]]:
                 changes = np.flatnonzero(regime[1:] != regime[:-1]) + 1
                 events += [(float(frame["t"].iloc[i]), f"→ {regime[i]}") for i in changes]
     return events
+
+
+def other_columns(records: Sequence) -> list[str]:
+    """States and controls of problems that are not the spin web (benchmark OCPs)."""
+    names: list[str] = []
+    for record in records:
+        for _, frame in series_of(record):
+            for name in frame.columns:
+                skip = name == "t" or name.startswith(("costate_", "switching_", "hamiltonian"))
+                if not skip and name not in names and pd.api.types.is_numeric_dtype(frame[name]):
+                    names.append(name)
+    return names
+
+
+def axis_title(quantity: str) -> str:
+    return QUANTITIES[quantity][1] if quantity in QUANTITIES else f"{quantity} [case units]"
 
 
 def label_of(record) -> str:
@@ -77,7 +97,7 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
         for q in wanted
         if any(column(frame, q) is not None for r in records for _, frame in series_of(r))
     ]
-    rows = present or ["omega"]
+    rows = present or other_columns(records) or ["omega"]
     fig = make_subplots(rows=len(rows), cols=1, shared_xaxes=True, vertical_spacing=0.03)
     dashes = ("solid", "dash", "dot", "dashdot")
     for index, record in enumerate(records):
@@ -105,7 +125,7 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
                 x=t, y=1.0, yref="paper", text=text, showarrow=False, font=font, textangle=-90
             )
     for row, quantity in enumerate(rows, start=1):
-        fig.update_yaxes(title_text=QUANTITIES[quantity][1], row=row, col=1)
+        fig.update_yaxes(title_text=axis_title(quantity), row=row, col=1)
     fig.update_xaxes(title_text="t [s]", row=len(rows), col=1)
     fig.update_layout(
         height=max(320, 210 * len(rows)),

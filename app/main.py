@@ -8,13 +8,12 @@ long runs are background callbacks executed by a diskcache manager (a separate p
 from __future__ import annotations
 
 import importlib
-import tempfile
 from pathlib import Path
 
-import diskcache
 from dash import Dash, DiskcacheManager
 
 from . import store_access
+from .cache import configure as configure_cache
 from .layout import frame
 
 PAGE_MODULES = ("cases", "run", "runs", "trajectories", "laws", "web", "export")
@@ -30,7 +29,7 @@ def create_app(db_url: str | None = None, cache_dir: str | Path | None = None) -
     store_access.configure(db_url)
     if "app" in _APP:
         return _APP["app"]
-    cache = diskcache.Cache(str(cache_dir or Path(tempfile.gettempdir()) / "workbench-dash-jobs"))
+    cache = configure_cache(cache_dir)
     app = Dash(
         __name__,
         use_pages=True,

@@ -1,5 +1,6 @@
-"""Runs: the stored runs, one page of rows at a time from ``store.query``/``store.count`` (paging,
-sorting and filtering happen in the database, never a full table dump); pick runs to compare."""
+"""Runs: the stored runs in an AG Grid whose rows come one block at a time from ``store.query``
+and ``store.count`` (paging, sorting and filtering happen in the database, never a full table
+dump); tick runs to compare them, read their laws or export them."""
 
 from __future__ import annotations
 
@@ -7,62 +8,59 @@ import math
 from urllib.parse import urlencode
 
 import dash
+import dash_ag_grid as dag
 import pandas as pd
-from dash import Input, Output, callback, dash_table, dcc, html
-
-from workbench.store import RUN_KINDS
+from dash import Input, Output, callback, dcc, html, no_update
 
 from ..store_access import get_store
 
 PAGE_SIZE = 25
 FIXED = ("run_id", "created", "kind", "status", "case_name", "message")
+METRICS = ("objective", "omega_min", "omega_final", "torque_peak", "switch_time", "max_defect",
+           "fit_error", "success_rate")  # fmt: skip
 SORTABLE = ("created", "kind", "status", "case_name", "run_id")
-STATUSES = ("ok", "optimal", "infeasible", "not_converged", "diverged", "hub_reversed", "recoiled",
-            "error", "timeout")  # fmt: skip
-CELL_STYLE = {
-    "fontFamily": "DejaVu Sans Mono, monospace",
-    "fontSize": 13,
-    "maxWidth": "22rem",
-    "overflow": "hidden",
-    "textOverflow": "ellipsis",
-}
+FILTERABLE = {"kind": "kind", "status": "status", "case_name": "case"}
+NUMBER = {"function": "params.value == null ? '' : d3.format('.6~g')(params.value)"}
+WIDTHS = {"run_id": 150, "created": 175, "kind": 115, "status": 135, "case_name": 150}
+
+
+def _column(name: str) -> dict:
+    column = {"field": name, "headerName": name.replace("_", " "), "sortable": name in SORTABLE}
+    column["width"] = WIDTHS.get(name, 130)
+    if name in FILTERABLE:
+        column["filter"] = "agTextColumnFilter"
+        column["filterParams"] = {"filterOptions": ["equals"], "maxNumConditions": 1}
+    if name in METRICS:
+        column["valueFormatter"] = NUMBER
+    if name == "message":
+        column.update(width=260, tooltipField="message")
+    return column
 
 
 def layout(**_query) -> html.Div:
     return html.Div(
         [
             html.H2("Runs"),
-            html.Div(
-                [
-                    dcc.Dropdown(
-                        id="runs-kind",
-                        options=list(RUN_KINDS),
-                        placeholder="kind",
-                        style={"width": "12rem"},
-                    ),
-                    dcc.Dropdown(
-                        id="runs-status",
-                        options=list(STATUSES),
-                        placeholder="status",
-                        style={"width": "12rem"},
-                    ),
-                    dcc.Input(id="runs-case", placeholder="case name", debounce=True, type="text"),
-                    html.Span(id="runs-count", className="muted"),
-                ],
-                className="row panel",
+            html.P(
+                "Sort by a column header; filter kind, status or case by an exact value (header "
+                "menu); tick runs to compare them.",
+                className="muted",
             ),
-            dash_table.DataTable(
-                id="runs-table",
-                page_current=0,
-                page_size=PAGE_SIZE,
-                page_action="custom",
-                sort_action="custom",
-                sort_mode="single",
-                sort_by=[{"column_id": "created", "direction": "desc"}],
-                row_selectable="multi",
-                selected_row_ids=[],
-                style_table={"overflowX": "auto"},
-                style_cell=CELL_STYLE,
+            html.Div(id="runs-count", className="muted"),
+            dag.AgGrid(
+                id="runs-grid",
+                columnDefs=[_column(name) for name in (*FIXED, *METRICS)],
+                rowModelType="infinite",
+                getRowId="params.data.run_id",
+                dashGridOptions={
+                    "pagination": True,
+                    "paginationPageSize": PAGE_SIZE,
+                    "paginationPageSizeSelector": False,
+                    "cacheBlockSize": PAGE_SIZE,
+                    "maxBlocksInCache": 4,
+                    "rowSelection": {"mode": "multiRow", "headerCheckbox": False},
+                },
+                style={"height": "760px"},
             ),
             html.Div(
                 [
@@ -81,59 +79,50 @@ dash.register_page(__name__, path="/runs", title="Runs", name="Runs", layout=lay
 
 def _cell(value):
     if isinstance(value, float):
-        return None if math.isnan(value) else float(f"{value:.6g}")
+        return None if math.isnan(value) else value
     if isinstance(value, pd.Timestamp):
         return value.strftime("%Y-%m-%d %H:%M:%S")
     return value
 
 
-def runs_page(page: int, size: int, sort_by, kind, status, case):
-    """(rows, columns, page count, total) of one page, computed in the store."""
+def runs_block(request: dict) -> dict:
+    """The rows ``startRow``..``endRow`` of an AG Grid request, sorted and filtered by the store."""
     store = get_store()
-    sort = (sort_by or [{"column_id": "created", "direction": "desc"}])[0]
-    order = sort["column_id"] if sort["column_id"] in SORTABLE else "created"
-    filters = {"kind": kind or None, "status": status or None, "case": case or None}
-    total = store.count(**filters)
+    sort = (request.get("sortModel") or [{"colId": "created", "sort": "desc"}])[0]
+    order = sort["colId"] if sort["colId"] in SORTABLE else "created"
+    filters = {"kind": None, "status": None, "case": None}
+    for column, spec in (request.get("filterModel") or {}).items():
+        if column in FILTERABLE and spec.get("filter"):
+            filters[FILTERABLE[column]] = str(spec["filter"])
+    start = int(request.get("startRow") or 0)
+    size = max(1, int(request.get("endRow") or start + PAGE_SIZE) - start)
     frame = store.query(
-        **filters,
-        limit=size,
-        offset=page * size,
-        order_by=order,
-        descending=sort["direction"] == "desc",
+        **filters, limit=size, offset=start, order_by=order, descending=sort["sort"] == "desc"
     )
-    metrics = [name for name in frame.columns if name not in (*FIXED, "parent", "key")]
-    columns = [
-        {"name": name, "id": name, "sortable": name in SORTABLE} for name in (*FIXED, *metrics)
-    ]
-    rows = [{key: _cell(value) for key, value in row.items()} for row in frame.to_dict("records")]
-    for row in rows:
-        row["id"] = row["run_id"]
-    return rows, columns, max(1, math.ceil(total / size)), total
+    columns = [name for name in (*FIXED, *METRICS) if name in frame.columns]
+    rows = [{key: _cell(row[key]) for key in columns} for row in frame.to_dict("records")]
+    return {"rowData": rows, "rowCount": store.count(**filters)}
 
 
 @callback(
-    Output("runs-table", "data"),
-    Output("runs-table", "columns"),
-    Output("runs-table", "page_count"),
+    Output("runs-grid", "getRowsResponse"),
     Output("runs-count", "children"),
-    Input("runs-table", "page_current"),
-    Input("runs-table", "page_size"),
-    Input("runs-table", "sort_by"),
-    Input("runs-kind", "value"),
-    Input("runs-status", "value"),
-    Input("runs-case", "value"),
+    Input("runs-grid", "getRowsRequest"),
 )
-def show_page(page, size, sort_by, kind, status, case):
-    rows, columns, pages, total = runs_page(page or 0, size, sort_by, kind, status, case)
-    return rows, columns, pages, f"{total} runs"
+def serve_rows(request):
+    if not request:
+        return no_update, no_update
+    block = runs_block(request)
+    return block, f"{block['rowCount']} runs"
 
 
 @callback(
     Output("runs-compare", "href"),
     Output("runs-laws", "href"),
     Output("runs-export", "href"),
-    Input("runs-table", "selected_row_ids"),
+    Input("runs-grid", "selectedRows"),
 )
 def selection_links(selected):
-    query = "?" + urlencode({"runs": ",".join(selected or [])}) if selected else ""
+    ids = [row["run_id"] for row in selected or [] if row]
+    query = "?" + urlencode({"runs": ",".join(ids)}) if ids else ""
     return f"/trajectories{query}", f"/laws{query}", f"/export{query}"

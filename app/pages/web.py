@@ -1,25 +1,25 @@
 """Web: the FE deployment of a stored FE run as a plotly animation (play, pause, time slider)
-with ω(t) of the FE web (and of the analytical model when the run compared them) beside it."""
+with ω(t) and M(t) of the stored run beside it.
+
+The store keeps an FE run's histories, not its node snapshots, so the animation replays the
+run's case through the FE job (deterministic: same case, same web) in a background callback with
+progress, and keeps the figure in the disk cache under the run id.
+"""
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import dash
-import numpy as np
-import pandas as pd
 import plotly.graph_objects as go
 from dash import Input, Output, callback, dcc, html
 
 from workbench.errors import InputError
 from workbench.fe.animation import animation_figure
-from workbench.fe.case import FECase, fe_section
 
+from ..cache import get_cache
 from ..figures import LAYOUT, label_of, overlay_figure
 from ..layout import run_options, split_ids
 from ..records import load_record, recent_runs
-
-SNAPSHOTS = "snapshots"
+from ..store_access import fresh_store
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
@@ -36,6 +36,8 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                         value=chosen[0] if chosen else None,
                     ),
                     html.Div(id="web-message", className="muted"),
+                    html.Progress(id="web-progress", value="0", max="100"),
+                    html.Div(id="web-progress-text", className="muted"),
                 ],
                 className="panel",
             ),
@@ -53,52 +55,64 @@ def layout(runs: str | None = None, **_query) -> html.Div:
 dash.register_page(__name__, path="/web", title="Web", name="Web", layout=layout)
 
 
-def fe_model_of(case: dict):
-    """The FE model (bars, hub, corner nodes) the run's case describes."""
-    from problems.spinweb.cases import case_from_dict
-
-    physics = case_from_dict({key: value for key, value in case.items() if key != "fe"})
-    fe = fe_section(case.get("fe", {}))
-    return FECase(physics.name, physics, fe).model()
-
-
-def snapshots_of(frame: pd.DataFrame) -> SimpleNamespace:
-    """Node snapshots from a long frame (t, node, x, y[, z]) as the animation's arrays."""
-    frame = frame.sort_values(["t", "node"])
-    times = np.unique(frame["t"].to_numpy())
-    nodes = int(frame["node"].max()) + 1
-    columns = [name for name in ("x", "y", "z") if name in frame]
-    values = frame[columns].to_numpy(dtype=np.float32).reshape(len(times), nodes, len(columns))
-    if len(columns) == 2:
-        values = np.concatenate([values, np.zeros_like(values[..., :1])], axis=2)
-    return SimpleNamespace(snapshots=values, snapshot_times=times)
-
-
 def _empty(title: str) -> go.Figure:
     fig = go.Figure()
-    fig.update_layout(title=title, height=500, **LAYOUT)
+    fig.update_layout(title=title, height=620, **LAYOUT)
     return fig
 
 
+def animation_of(record, progress) -> go.Figure:
+    """The FE animation of a stored run (replayed once, then cached by run id)."""
+    from workbench.jobs.fe import execute
+
+    cache, key = get_cache(), f"web-animation:{record.run_id}"
+    if key in cache:
+        return go.Figure(cache[key])
+    progress(0.0, f"replaying FE run {str(record.run_id)[:8]} for its snapshots")
+    _, objects = execute(record.case, record.case_name, {"compare": False}, progress)
+    figure = animation_figure(objects["model"], objects["result"])
+    figure.update_layout(height=620, **LAYOUT)
+    cache[key] = figure.to_dict()
+    return figure
+
+
 @callback(
-    Output("web-animation", "figure"),
     Output("web-omega", "figure"),
     Output("web-message", "children"),
     Input("web-run", "value"),
 )
-def show_web(run_id):
+def show_histories(run_id):
     if not run_id:
-        return _empty("Choose an FE run"), _empty("ω(t)"), ""
+        return _empty("Choose an FE run"), ""
     try:
         record = load_record(run_id)
-        if SNAPSHOTS not in record.trajectories:
-            raise InputError(f"run {run_id[:8]}", "has no FE snapshots", "choose an FE run")
-        animation = animation_figure(
-            fe_model_of(record.case), snapshots_of(record.trajectories[SNAPSHOTS])
-        )
     except InputError as error:
-        return _empty("No animation"), _empty("ω(t)"), str(error)
-    animation.update_layout(height=620, **LAYOUT)
+        return _empty("ω(t)"), str(error)
     omega = overlay_figure([record], ("omega", "torque"))
-    omega.update_layout(height=620, title="ω(t) and M(t)")
-    return animation, omega, f"{label_of(record)}: {record.status} ({record.message})"
+    omega.update_layout(height=620, title="ω(t) and M(t) (FE; analytical model when compared)")
+    return omega, f"{label_of(record)}: {record.status} ({record.message})"
+
+
+@callback(
+    Output("web-animation", "figure"),
+    Input("web-run", "value"),
+    background=True,
+    progress=[Output("web-progress", "value"), Output("web-progress-text", "children")],
+    prevent_initial_call=False,
+)
+def show_animation(set_progress, run_id):
+    if not run_id:
+        return _empty("Choose an FE run")
+
+    def progress(fraction: float, text: str) -> None:
+        set_progress((str(round(100 * max(0.0, min(1.0, fraction)))), text))
+
+    try:
+        record = fresh_store().load(run_id)  # this runs in a job process: its own connection
+        if record.kind != "fe":
+            raise InputError(f"run {run_id[:8]}", f"is a {record.kind} run", "choose an FE run")
+        figure = animation_of(record, progress)
+    except InputError as error:
+        return _empty(f"No animation: {error}")
+    set_progress(("100", "animation ready: press play or drag the time slider"))
+    return figure

@@ -11,9 +11,8 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-import pytest
-
 import dashboard_seed as seed
+import pytest
 
 ARTIFACTS = Path(__file__).resolve().parents[1] / "artifacts"
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -49,6 +48,7 @@ def seeded(tmp_path_factory):
         "yoyo": store.save(seed.simulate_record("yoyo")),
         "web-mk": store.save(seed.simulate_record("web-mk")),
         "fe": store.save(seed.fe_record()),
+        "solve": store.save(seed.solve_record()),
     }
     ids["fit"] = store.save(seed.fit_record())
     ids["robust"] = store.save(seed.robust_record(ids["fit"]))

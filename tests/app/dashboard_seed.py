@@ -1,9 +1,9 @@
 """Runs for the dashboard tests, computed by the workbench itself (no hard-coded results).
 
-Simulations and the FE run are real runs of the shipped case files (the FE web on a coarse mesh
-for a few seconds).  Fit and robustness records follow the payload layout of contracts.md, built
-from real closed-loop simulations of the MK-law; the law parameters they carry are the ones the
-export test reads back.
+Simulations, the solve and the FE run are real jobs (``workbench.jobs.run_job``) on the shipped
+case files (the FE web on a coarse mesh for a few seconds).  Fit and robustness records follow
+the payload layout of contracts.md, built from real closed-loop simulations of the MK-law; the
+law parameters they carry are the ones the export test reads back.
 """
 
 from __future__ import annotations
@@ -12,14 +12,12 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
-from problems.spinweb.cases import case_from_dict
-from workbench.fe.case import load_fe_case
-from workbench.fe.run import run_case
+from workbench.jobs import run_job
 from workbench.store import RunRecord
 
-CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
+PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
+CASES, BENCHMARKS = PROBLEMS / "cases", PROBLEMS / "benchmarks"
 
 
 def case_data(name: str) -> dict:
@@ -27,19 +25,16 @@ def case_data(name: str) -> dict:
 
 
 def simulate_record(name: str, law: dict | None = None) -> RunRecord:
-    """A simulate record of a physics case (optionally with another ``[law]`` table)."""
+    """The simulate job's record of a physics case (optionally with another ``[law]`` table)."""
     data = case_data(name)
     if law is not None:
         data["law"] = law
-    result = case_from_dict(data, CASES).run()
-    summary = result.summary()
-    metrics = {key: summary[key] for key in ("omega_min", "omega_final", "torque_peak")}
-    return RunRecord(
-        kind="simulate", case_name=data["case"]["name"], case=data, options={},
-        status=result.status, message=result.message, metrics=metrics,
-        payload={"events": [event.as_dict() for event in result.events]},
-        trajectories={"simulation": result.to_dataframe()},
-    )  # fmt: skip
+    return run_job("simulate", data, {}, source=str(CASES / f"{name}.toml"))
+
+
+def solve_record() -> RunRecord:
+    """The solve job's record of Hager's problem (convergence table, costate, Hamiltonian)."""
+    return run_job("solve", BENCHMARKS / "hager.toml", {})
 
 
 #: The fitted MK-law of the constructed fit record (the export test reads these back).
@@ -82,24 +77,7 @@ def robust_record(parent: str | None) -> RunRecord:
 
 
 def fe_record() -> RunRecord:
-    """A real FE run of fe-yoyo on a 10 m mesh for 2 s, snapshots as a long frame."""
-    settings = {"fe.mesh_width": 10.0, "fe.t_end": 2.0, "fe.snapshots": 8}
-    case = load_fe_case(CASES / "fe-yoyo.toml", settings=settings)
-    result = run_case(case)
-    frames, nodes, _ = result.snapshots.shape
-    snapshots = pd.DataFrame(
-        {
-            "t": np.repeat(result.snapshot_times, nodes),
-            "node": np.tile(np.arange(nodes), frames),
-            "x": result.snapshots[..., 0].ravel(),
-            "y": result.snapshots[..., 1].ravel(),
-            "z": result.snapshots[..., 2].ravel(),
-        }
-    )
+    """The fe job's record of fe-yoyo on a 10 m mesh for 2 s (a few seconds of FE)."""
     data = case_data("fe-yoyo")
     data["fe"].update(mesh_width=10.0, t_end=2.0, snapshots=8)
-    return RunRecord(
-        kind="fe", case_name="fe-yoyo", case=data, options={}, status=result.status,
-        message=result.message, metrics={"omega_min": float(result.history.omega.min())},
-        trajectories={"history": result.history, "snapshots": snapshots},
-    )  # fmt: skip
+    return run_job("fe", data, {}, source=str(CASES / "fe-yoyo.toml"))

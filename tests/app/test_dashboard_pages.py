@@ -23,7 +23,7 @@ def _query(path: str, ids: dict) -> str:
 READY = {
     "/": "#case-form fieldset",
     "/run": "#run-case",
-    "/runs": "#runs-table td",
+    "/runs": "#runs-grid .ag-row .ag-cell",
     "/trajectories": "#trajectory-table",
     "/laws": ".robust-panel .js-plotly-plot",
     "/web": "#web-animation .scatterlayer .trace",

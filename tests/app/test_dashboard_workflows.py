@@ -1,0 +1,148 @@
+"""The issue's browser workflows: an invalid parameter shows its message beside the field, a
+launched simulation shows its ω(t) and appears in the runs table, two runs compare, an export
+downloads with the fitted parameters in it."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import screenshot
+from dashboard_seed import FIT_PARAMETERS, case_data
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+
+from problems.spinweb.cases import case_from_dict
+from workbench.errors import InputError
+
+
+def open_page(duo, path: str) -> None:
+    """Open a page with a fresh session (no current case left over from another test)."""
+    duo.driver.get(duo.server_url + path)
+    duo.driver.execute_script("window.sessionStorage.clear()")
+    duo.driver.get(duo.server_url + path)
+    duo.wait_for_element("h2", timeout=15)
+
+
+def field(duo, label: str):
+    """The (input, message) pair of the case form's field ``label``."""
+    row = duo.driver.find_element(By.XPATH, f"//div[@class='field'][label[text()='{label}']]")
+    return row.find_element(By.TAG_NAME, "input"), row.find_element(By.CLASS_NAME, "field-message")
+
+
+def set_text(element, text: str) -> None:
+    element.send_keys(Keys.CONTROL, "a")
+    element.send_keys(Keys.DELETE)
+    element.send_keys(text, Keys.ENTER)
+
+
+def wait_until(predicate, timeout: float = 30.0, step: float = 0.2):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(step)
+    raise AssertionError(f"not reached within {timeout} s")
+
+
+def figure_data(duo, graph_id: str) -> list[dict]:
+    """The plotted traces of a dcc.Graph (names and x, y as plain lists)."""
+    script = f"""
+        const plot = document.querySelector('#{graph_id} .js-plotly-plot');
+        if (!plot || !plot._fullData) return null;
+        return plot._fullData.map(t => ({{name: t.name, yaxis: t.yaxis || 'y',
+                                    x: Array.from(t.x || []), y: Array.from(t.y || [])}}));
+    """
+    return duo.driver.execute_script(script)
+
+
+def test_invalid_parameter_shows_the_cli_message_beside_the_field(browser):
+    open_page(browser, "/")
+    browser.wait_for_element("#case-form fieldset", timeout=15)
+    value, message = field(browser, "web_mass")
+    set_text(value, "-1")
+    text = wait_until(lambda: message.text, timeout=15)
+    data = case_data("yoyo")
+    data["parameters"]["web_mass"]["value"] = -1
+    with pytest.raises(InputError) as expected:  # the CLI's loader on the same edit
+        case_from_dict(data)
+    assert text == str(expected.value)
+    assert "[parameters].web_mass" in text
+    browser.wait_for_contains_text("#case-status", "invalid", timeout=10)
+    screenshot(browser, "workflow-invalid-parameter")
+    set_text(value, "0.0")
+    wait_until(lambda: message.text == "", timeout=15)
+    browser.wait_for_contains_text("#case-status", "is valid", timeout=10)
+    assert browser.get_logs() == []
+
+
+def yoyo_omega(t: np.ndarray) -> np.ndarray:
+    """REFERENCES §2 yo-yo: ω = ω₀ (c − ω₀² t²)/(c + ω₀² t²), c = 1 + J_hub/(m_c r²)."""
+    p = case_data("yoyo")["parameters"]
+    omega0, r = p["omega_0"]["value"], p["hub_radius"]["value"]
+    c = 1 + p["hub_inertia"]["value"] / (p["corner_mass"]["value"] * r**2)
+    return omega0 * (c - omega0**2 * t**2) / (c + omega0**2 * t**2)
+
+
+def test_launched_simulation_shows_omega_and_enters_the_runs_table(browser):
+    open_page(browser, "/")
+    browser.wait_for_contains_text("#case-status", "yoyo (physics) is valid", timeout=15)
+    browser.find_element("#nav-run").click()
+    browser.wait_for_contains_text("#run-case", "yoyo", timeout=10)
+    browser.find_element("#run-launch").click()
+    wait_until(lambda: "/trajectories?runs=" in browser.driver.current_url, timeout=60)
+    run_id = browser.driver.current_url.split("runs=")[1]
+    browser.wait_for_contains_text("#trajectory-table", "yoyo", timeout=20)
+    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=20)
+    omega = next(trace for trace in traces if trace["yaxis"] == "y")
+    t, values = np.array(omega["x"]), np.array(omega["y"])
+    assert len(t) > 5
+    # the plotted ω(t) is the yo-yo's exact despin up to the hub reversal
+    assert np.allclose(values, yoyo_omega(t), rtol=1e-6, atol=1e-6)
+    screenshot(browser, "workflow-launched-simulation")
+    browser.find_element("#nav-runs").click()
+    first = '#runs-grid .ag-row[row-index="0"] [col-id="run_id"]'
+    browser.wait_for_text_to_equal(first, run_id, timeout=20)
+    screenshot(browser, "workflow-runs-table")
+    assert browser.get_logs() == []
+
+
+def test_two_runs_compare(browser, seeded):
+    ids = seeded[1]
+    open_page(browser, "/runs")
+    for name in ("yoyo", "web-mk"):
+        row = f'#runs-grid .ag-row[row-id="{ids[name]}"]'
+        browser.wait_for_element(row, timeout=20)
+        browser.find_element(f"{row} .ag-selection-checkbox input").click()
+    link = browser.find_element("#runs-compare")
+    wait_until(lambda: ids["web-mk"] in (link.get_attribute("href") or ""), timeout=10)
+    link.click()
+    browser.wait_for_element("#trajectory-table tbody tr:nth-child(2)", timeout=20)
+    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=20)
+    names = {trace["name"] for trace in traces}
+    assert any(ids["yoyo"][:8] in name for name in names)
+    assert any(ids["web-mk"][:8] in name for name in names)
+    screenshot(browser, "workflow-compare")
+    assert browser.get_logs() == []
+
+
+@pytest.mark.parametrize("fmt", ["csv", "xlsx"])
+def test_export_downloads_the_fitted_parameters(browser, seeded, fmt):
+    target = browser.download_folder / f"law-parameters.{fmt}"
+    target.unlink(missing_ok=True)
+    open_page(browser, f"/export?runs={seeded[1]['fit']}")
+    browser.wait_for_element("#export-table", timeout=20)
+    browser.driver.find_element(By.XPATH, f"//label[normalize-space()='{fmt}']").click()
+    browser.find_element("#export-download-button").click()
+    wait_until(lambda: target.exists() and target.stat().st_size > 0, timeout=20)
+    table = pd.read_csv(target) if fmt == "csv" else pd.read_excel(target)
+    exported = dict(zip(table["parameter"], table["value"], strict=True))
+    assert exported.keys() == FIT_PARAMETERS.keys()
+    tolerance = 0.0 if fmt == "csv" else 1e-14  # CSV round-trips doubles; Excel keeps 15 digits
+    for name, value in FIT_PARAMETERS.items():
+        assert exported[name] == pytest.approx(value, rel=tolerance, abs=0)
+    assert set(table["run_id"]) == {seeded[1]["fit"]}
+    assert browser.get_logs() == []
