@@ -150,12 +150,3 @@ def hamiltonian_figure(record) -> go.Figure:
         **LAYOUT,
     )
     return fig
-
-
-def curve_figure(title: str, x_title: str, y_title: str, curves: dict[str, tuple]) -> go.Figure:
-    """Named (x, y) curves on one axis, markers on the points."""
-    fig = go.Figure()
-    for name, (x, y) in curves.items():
-        fig.add_scatter(x=list(x), y=list(y), mode="lines+markers", name=name)
-    fig.update_layout(title=title, xaxis_title=x_title, yaxis_title=y_title, height=340, **LAYOUT)
-    return fig

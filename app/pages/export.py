@@ -1,16 +1,23 @@
 """Export: download the control-law parameter tables of the chosen fit runs (CSV, JSON, LaTeX,
-XLSX)."""
+XLSX), written by the design package's table writers (``workbench.design.table``), the same
+files ``workbench export`` writes."""
 
 from __future__ import annotations
 
-import dash
-from dash import Input, Output, State, callback, dcc, html
+import tempfile
+from pathlib import Path
 
+import dash
+from dash import Input, Output, State, callback, dcc, html, no_update
+
+from workbench.design.table import FORMATS, table_from_records, write_table
 from workbench.errors import InputError
 
-from ..export_tables import FORMATS, parameter_table, table_bytes
 from ..layout import run_options, split_ids, table
 from ..records import load_records, recent_runs
+
+SUFFIX = {"csv": "csv", "json": "json", "latex": "tex", "xlsx": "xlsx"}
+PREVIEW = ("case", "law", "mode", "fitted", "fit_error", "omega_min", "fit_run_id")
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
@@ -32,6 +39,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                         id="export-format", options=list(FORMATS), value="csv", inline=True
                     ),  # fmt: skip
                     html.Button("Download", id="export-download-button", n_clicks=0),
+                    html.Span(id="export-message", className="status-bad"),
                     dcc.Download(id="export-download"),
                 ],
                 className="panel",
@@ -44,25 +52,44 @@ def layout(runs: str | None = None, **_query) -> html.Div:
 dash.register_page(__name__, path="/export", title="Export", name="Export", layout=layout)
 
 
+def law_table(run_ids):
+    """The control-law table of the chosen runs (InputError for a run that is not a fit)."""
+    return table_from_records(load_records(run_ids or []))
+
+
+def table_file(frame, fmt: str) -> bytes:
+    """The table written by ``write_table`` in ``fmt``, as bytes."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = write_table(frame, Path(folder) / f"control-laws.{SUFFIX[fmt]}", fmt)
+        return path.read_bytes()
+
+
 @callback(Output("export-preview", "children"), Input("export-runs", "value"))
 def preview(run_ids):
+    if not run_ids:
+        return html.P("Choose fit runs above.", className="muted")
     try:
-        frame = parameter_table(load_records(run_ids or []))
+        frame = law_table(run_ids)
     except InputError as error:
         return html.Span(str(error), className="status-bad")
-    if frame.empty:
-        return html.P("Choose fit runs above.", className="muted")
-    return table(frame.assign(run_id=frame["run_id"].str[:8]).to_dict("records"), "export-table")
+    parameters = [
+        name for name in frame.columns if f"{name}_unit" in frame and frame[f"{name}_unit"].any()
+    ]
+    rows = frame[[*PREVIEW[:4], *parameters, *PREVIEW[4:]]].to_dict("records")
+    return table(rows, "export-table")
 
 
 @callback(
     Output("export-download", "data"),
+    Output("export-message", "children"),
     Input("export-download-button", "n_clicks"),
     State("export-runs", "value"),
     State("export-format", "value"),
     prevent_initial_call=True,
 )
 def download(_clicks, run_ids, fmt):
-    frame = parameter_table(load_records(run_ids or []))
-    content = table_bytes(frame, fmt)
-    return dcc.send_bytes(content, f"law-parameters.{fmt}", type=FORMATS[fmt])
+    try:
+        content = table_file(law_table(run_ids), fmt)
+    except InputError as error:
+        return no_update, str(error)
+    return dcc.send_bytes(content, f"control-laws.{SUFFIX[fmt]}"), ""

@@ -7,11 +7,13 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import dash
+import pandas as pd
+import plotly.graph_objects as go
 from dash import Input, Output, callback, dcc, html
 
 from workbench.errors import InputError
 
-from ..figures import column, curve_figure, label_of, overlay_figure
+from ..figures import LAYOUT, column, label_of, overlay_figure
 from ..layout import run_options, split_ids, table
 from ..records import load_records, recent_runs
 
@@ -44,18 +46,34 @@ def layout(runs: str | None = None, **_query) -> html.Div:
 dash.register_page(__name__, path="/laws", title="Laws", name="Laws", layout=layout)
 
 
-def margin_points(axis: str, items: Any) -> tuple[list[float], list[float]]:
-    """(x, success rate) of a margin curve: a list of {axis|value, success_rate} or of pairs."""
-    xs, ys = [], []
-    for item in items or []:
-        if isinstance(item, Mapping):
-            x = item.get(axis, item.get("value"))
-            y = item.get("success_rate", item.get("rate"))
-        else:
-            x, y = item[0], item[1]
-        xs.append(float(x))
-        ys.append(float(y))
-    return xs, ys
+def margin_frame(axis: str, items: Any) -> pd.DataFrame:
+    """A margin curve (rows {axis, success_rate, ci95_low, ci95_high, ...}) sorted by ``axis``."""
+    frame = pd.DataFrame(list(items or []))
+    if frame.empty or axis not in frame or "success_rate" not in frame:
+        return pd.DataFrame(columns=[axis, "success_rate"])
+    return frame.sort_values(axis).reset_index(drop=True)
+
+
+def margin_figure(axis: str, record) -> go.Figure | None:
+    """Success rate against the margin variable with its 95 % interval as error bars."""
+    frame = margin_frame(axis, (record.payload.get("margins") or {}).get(axis))
+    if frame.empty:
+        return None
+    error = None
+    if {"ci95_low", "ci95_high"} <= set(frame):
+        error = {
+            "type": "data",
+            "symmetric": False,
+            "array": frame["ci95_high"] - frame["success_rate"],
+            "arrayminus": frame["success_rate"] - frame["ci95_low"],
+        }
+    fig = go.Figure()
+    fig.add_scatter(x=frame[axis], y=frame["success_rate"], error_y=error, mode="lines+markers",
+                    name=label_of(record))  # fmt: skip
+    fig.update_layout(title=f"Success versus {axis} (bars: 95 % interval)",
+                      xaxis_title=MARGIN_AXES[axis], yaxis_title="success rate [-]",
+                      yaxis_range=[-0.05, 1.05], height=340, **LAYOUT)  # fmt: skip
+    return fig
 
 
 def _parameter_rows(payload: Mapping[str, Any]) -> list[dict[str, Any]]:
@@ -116,13 +134,11 @@ def _robust_panel(record) -> html.Div:
         headline = f"success rate {100 * rate:.1f} %"
         if low is not None and high is not None:
             headline += f" (95 % interval {100 * low:.1f} – {100 * high:.1f} %)"
-    graphs = []
-    for axis, title in MARGIN_AXES.items():
-        xs, ys = margin_points(axis, (payload.get("margins", {}) or {}).get(axis))
-        if xs:
-            graphs.append(dcc.Graph(figure=curve_figure(
-                f"Success versus {axis}", title, "success rate [-]", {label_of(record): (xs, ys)}
-            ), className="column"))  # fmt: skip
+    figures = [margin_figure(axis, record) for axis in MARGIN_AXES]
+    graphs = [dcc.Graph(figure=fig, className="column") for fig in figures if fig is not None]
+    design = payload.get("design") or {}
+    if design.get("message"):
+        headline += f"; design aid: {design['message']}"
     return html.Div(
         [
             html.H3(f"Robustness of law {payload.get('law', '?')} · {label_of(record)}"),

@@ -42,12 +42,20 @@ dash.register_page(
 )
 
 
+#: Metrics shown in the run summary (when a run has them).
+SUMMARY_METRICS = ("objective", "switch_time", "torque_peak", "power_peak", "omega_min",
+                   "omega_final", "max_defect", "hamiltonian_variation", "fit_error")  # fmt: skip
+
+
 def _summary(records) -> list:
     rows = []
     for record in records:
         row = {"run": str(record.run_id)[:8], "case": record.case_name, "kind": record.kind,
-               "status": record.status, "message": record.message}  # fmt: skip
-        row.update({name: value for name, value in sorted(record.metrics.items())})
+               "status": record.status}  # fmt: skip
+        row.update(
+            {name: record.metrics[name] for name in SUMMARY_METRICS if name in record.metrics}
+        )
+        row["message"] = record.message
         rows.append(row)
     return [table(rows, "trajectory-table")] if rows else [html.Span("Choose runs above.")]
 

@@ -51,7 +51,7 @@ def seeded(tmp_path_factory):
         "solve": store.save(seed.solve_record()),
     }
     ids["fit"] = store.save(seed.fit_record())
-    ids["robust"] = store.save(seed.robust_record(ids["fit"]))
+    ids["robust"] = store.save(seed.robust_record())
     store.close()
     return url, ids
 

@@ -1,17 +1,14 @@
 """Runs for the dashboard tests, computed by the workbench itself (no hard-coded results).
 
-Simulations, the solve and the FE run are real jobs (``workbench.jobs.run_job``) on the shipped
-case files (the FE web on a coarse mesh for a few seconds).  Fit and robustness records follow
-the payload layout of contracts.md, built from real closed-loop simulations of the MK-law; the
-law parameters they carry are the ones the export test reads back.
+Every run is a real job (``workbench.jobs.run_job``) on a shipped case file or a small case
+dict: simulations, Hager's solve, the FE web on a coarse mesh for two seconds, a curve fit of
+the spool law to a simulated spool run, and a small Monte-Carlo robustness study.
 """
 
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
-
-import numpy as np
 
 from workbench.jobs import run_job
 from workbench.store import RunRecord
@@ -37,43 +34,32 @@ def solve_record() -> RunRecord:
     return run_job("solve", BENCHMARKS / "hager.toml", {})
 
 
-#: The fitted MK-law of the constructed fit record (the export test reads these back).
-FIT_PARAMETERS = {"torque_max": 2875.123456789, "omega_0": 1.2566370614359172}
-FIT_UNITS = {"torque_max": "N m", "omega_0": "rad/s"}
+#: The spool law that generates the fit's reference run; the curve fit recovers it (the export
+#: test checks the exported table against it).
+SPOOL_LAW = {"torque_max": 500.0, "release_time": 60.0, "ramp_time": 5.0}
+SPOOL_CASE = {
+    "case": {"name": "spool-demo"},
+    "model": {"kind": "spool-coiled"},
+    "law": {"name": "spool-hedgepeth", **SPOOL_LAW, "slow_rate": 0.3, "fast_rate": 1.5},
+    "simulation": {"t_end": 400.0},
+}
+#: A small robustness study of web-mk's own MK-law (seconds instead of minutes).
+ROBUST_OPTIONS = {
+    "law": "mk",
+    "samples": 16,
+    "robustness": {"margin_samples": 4, "delay_grid": [0.0, 1.0, 2.0],
+                   "scale_grid": [0.5, 1.0, 2.0], "workers": 1, "step": 0.05},
+}  # fmt: skip
 
 
 def fit_record() -> RunRecord:
-    """A fit record (contracts.md layout): the MK-law closed loop against an "optimal" run."""
-    closed = simulate_record("web-mk", {"name": "mk", **FIT_PARAMETERS})
-    optimal = simulate_record("web-mk", {"name": "mk-modified", "torque_max": 3000.0})
-    columns = ["t", "omega", "alpha", "alpha_dot", "torque"]
-    frame = closed.trajectories["simulation"]
-    reference = optimal.trajectories["simulation"][columns]
-    error = float(np.abs(frame["omega"].iloc[-1] - reference["omega"].iloc[-1]))
-    validation = {"omega_final_error": error, "torque_peak": float(frame["torque"].max())}
-    return RunRecord(
-        kind="fit", case_name="web-mk", case=closed.case, options={"law": "mk"},
-        status="ok", message="fitted", metrics={**validation, "fit_error": 0.01},
-        payload={"law": "mk", "parameters": FIT_PARAMETERS, "units": FIT_UNITS,
-                 "sensitivity": {"torque_max": 0.2, "omega_0": 1.5}, "validation": validation},
-        trajectories={"closed_loop": frame, "optimal": reference},
-    )  # fmt: skip
+    """The fit job's record: the spool law fitted (curve mode) to a simulated spool run."""
+    return run_job("fit", SPOOL_CASE, {"law": "spool", "mode": "curve"})
 
 
-def robust_record(parent: str | None) -> RunRecord:
-    """A robustness record (contracts.md layout) with margin curves."""
-    delays = np.linspace(0.0, 2.0, 5)
-    scales = np.linspace(0.5, 1.5, 5)
-    margins = {
-        "delay": [{"delay": float(d), "success_rate": float(1 - d / 4)} for d in delays],
-        "scale": [{"scale": float(s), "success_rate": float(min(1.0, s))} for s in scales],
-    }
-    return RunRecord(
-        kind="robust", case_name="web-mk", case=case_data("web-mk"), options={"samples": 200},
-        status="ok", message="200 samples", metrics={"success_rate": 0.93},
-        payload={"law": "mk", "success_rate": 0.93, "ci95": [0.885, 0.96], "margins": margins},
-        parent=parent,
-    )  # fmt: skip
+def robust_record() -> RunRecord:
+    """The robust job's record of web-mk's MK-law: success rate, interval, margin curves."""
+    return run_job("robust", case_data("web-mk"), ROBUST_OPTIONS, source=str(CASES / "web-mk.toml"))
 
 
 def fe_record() -> RunRecord:

@@ -7,15 +7,16 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import pandas as pd
 import pytest
 from conftest import screenshot
-from dashboard_seed import FIT_PARAMETERS, case_data
+from dashboard_seed import SPOOL_LAW, case_data
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
 from problems.spinweb.cases import case_from_dict
+from workbench.design.table import read_table
 from workbench.errors import InputError
+from workbench.store import open_store
 
 
 def open_page(duo, path: str) -> None:
@@ -131,18 +132,23 @@ def test_two_runs_compare(browser, seeded):
 
 @pytest.mark.parametrize("fmt", ["csv", "xlsx"])
 def test_export_downloads_the_fitted_parameters(browser, seeded, fmt):
-    target = browser.download_folder / f"law-parameters.{fmt}"
+    url, ids = seeded
+    target = browser.download_folder / f"control-laws.{fmt}"
     target.unlink(missing_ok=True)
-    open_page(browser, f"/export?runs={seeded[1]['fit']}")
+    open_page(browser, f"/export?runs={ids['fit']}")
     browser.wait_for_element("#export-table", timeout=20)
     browser.driver.find_element(By.XPATH, f"//label[normalize-space()='{fmt}']").click()
     browser.find_element("#export-download-button").click()
     wait_until(lambda: target.exists() and target.stat().st_size > 0, timeout=20)
-    table = pd.read_csv(target) if fmt == "csv" else pd.read_excel(target)
-    exported = dict(zip(table["parameter"], table["value"], strict=True))
-    assert exported.keys() == FIT_PARAMETERS.keys()
+    table = read_table(target)
+    assert list(table["fit_run_id"]) == [ids["fit"]]
+    store = open_store(url)
+    fitted = store.load(ids["fit"]).payload["parameters"]
+    store.close()
+    assert table.loc[0, "fitted"].split(";") == list(fitted)
     tolerance = 0.0 if fmt == "csv" else 1e-14  # CSV round-trips doubles; Excel keeps 15 digits
-    for name, value in FIT_PARAMETERS.items():
-        assert exported[name] == pytest.approx(value, rel=tolerance, abs=0)
-    assert set(table["run_id"]) == {seeded[1]["fit"]}
+    for name, value in fitted.items():
+        assert table.loc[0, name] == pytest.approx(value, rel=tolerance, abs=0)
+        # the curve fit recovers the law that generated its reference run
+        assert table.loc[0, name] == pytest.approx(SPOOL_LAW[name], rel=1e-3)
     assert browser.get_logs() == []
