@@ -33,6 +33,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "serve",
     "runs",
     "show",
+    "batch",
     "fit",
     "robust",
     "export",

@@ -1,0 +1,191 @@
+"""The client side of a sweep: skip finished keys, submit the rest to Dask, store each result.
+
+The client is the only writer: workers return :class:`~workbench.batch.tasks.PointOutcome`s and
+the client saves each record as it arrives, so a sweep stopped at any moment keeps every point
+finished so far and a rerun computes only the rest.  A point whose worker is lost is retried
+(``retries``); points of a solve sweep wait for their neighbour and start from its solution.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from collections import Counter
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import pandas as pd
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from workbench.errors import InputError
+from workbench.jobs.registry import failed_record
+from workbench.store import Store, StoreError
+
+from .sweep import Sweep
+from .tasks import WARM_KINDS, PointOutcome, run_point, warm_up
+
+SCHEDULER_TIMEOUT = "5s"
+
+
+@dataclass
+class SweepReport:
+    """What a sweep did: per point its run id and status; counts of computed and reused."""
+
+    name: str
+    status: str
+    message: str
+    run_ids: dict[int, str] = field(default_factory=dict)
+    statuses: dict[int, str] = field(default_factory=dict)
+    computed: int = 0
+    reused: int = 0
+    wall_seconds: float = 0.0
+    compute_seconds: float = 0.0
+
+    def to_dataframe(self, sweep: Sweep) -> pd.DataFrame:
+        rows = [
+            {"point": p.index, **p.values, "status": self.statuses.get(p.index),
+             "run_id": self.run_ids.get(p.index)}
+            for p in sweep.points
+        ]  # fmt: skip
+        return pd.DataFrame(rows)
+
+
+def _first_line(error: BaseException) -> str:
+    return (str(error).strip().splitlines() or [type(error).__name__])[0]
+
+
+@contextmanager
+def dask_client(scheduler: str | None, workers: int | None):
+    """A client on ``scheduler``, or on a fresh LocalCluster of ``workers`` processes."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as error:
+            raise InputError(
+                f"--scheduler {scheduler}",
+                f"cannot reach the scheduler ({_first_line(error)})",
+                "start `dask scheduler` and workers there, or leave --scheduler out",
+            ) from None
+        with client:
+            yield client
+        return
+    count = workers or os.cpu_count() or 1
+    if count < 1:
+        raise InputError("--workers", f"{count} workers", "give at least 1")
+    cluster = LocalCluster(
+        n_workers=count,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.CRITICAL,
+    )
+    with cluster, Client(cluster) as client:
+        yield client
+
+
+def run_sweep(
+    sweep: Sweep,
+    store: Store,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    force: bool = False,
+    show_progress: bool = True,
+    client=None,
+) -> SweepReport:
+    """Run every point of ``sweep`` not finished in ``store`` (all of them with ``force``)."""
+    start = time.perf_counter()
+    report = SweepReport(sweep.name, "ok", "")
+    pending = []
+    for point in sweep.points:
+        found = None if force else store.find_key(point.key)
+        if found is None:
+            pending.append(point)
+        else:
+            report.run_ids[point.index] = found
+            report.statuses[point.index] = "stored"
+            report.reused += 1
+    if pending:
+        if client is not None:
+            _run_points(sweep, pending, store, client, report, show_progress)
+        else:
+            with dask_client(scheduler, workers) as fresh:
+                _run_points(sweep, pending, store, fresh, report, show_progress)
+    counts = Counter(report.statuses.values())
+    report.message = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+    unfinished = counts.get("error", 0) + counts.get("timeout", 0) + counts.get("invalid", 0)
+    report.status = "ok" if not unfinished else "incomplete"
+    report.wall_seconds = time.perf_counter() - start
+    return report
+
+
+def _run_points(sweep, pending, store, client, report, show_progress) -> None:
+    from distributed import as_completed
+
+    client.run(warm_up)
+    warm = sweep.warm_start and sweep.command in WARM_KINDS
+    futures, by_key = {}, {}
+    for point in pending:
+        neighbour = futures.get(point.neighbour) if warm else None
+        future = client.submit(
+            run_point,
+            sweep.command,
+            point.case,
+            sweep.source,
+            sweep.options,
+            sweep.time_limit,
+            neighbour,
+            key=f"{sweep.name}-{point.index}-{point.key[:16]}",
+            retries=sweep.retries,
+            pure=False,
+        )
+        futures[point.index] = future
+        by_key[future.key] = point
+    console = Console(stderr=True, quiet=not show_progress)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+               TimeElapsedColumn(), TextColumn("{task.fields[counts]}"))  # fmt: skip
+    counts: Counter = Counter()
+    started = time.perf_counter()
+    with Progress(*columns, console=console, transient=False) as progress:
+        task = progress.add_task(sweep.name, total=len(pending), counts="")
+        for future in as_completed(list(futures.values())):
+            point = by_key[future.key]
+            try:
+                outcome: PointOutcome = future.result()
+            except Exception as error:  # the task was lost more often than `retries`
+                record = failed_record(
+                    sweep.command, point.case, sweep.options, "error",
+                    f"lost: {_first_line(error)}",
+                )  # fmt: skip
+                outcome = PointOutcome(record)
+            record = outcome.record
+            record.key = point.key
+            if outcome.warm_started:
+                record.parent = report.run_ids.get(point.neighbour)
+            record.payload = {**record.payload, "sweep": {"name": sweep.name, "point": point.index,
+                                                          "values": point.values}}  # fmt: skip
+            try:
+                report.run_ids[point.index] = store.save(record)
+            except StoreError:
+                for other in futures.values():
+                    other.cancel()
+                raise
+            report.statuses[point.index] = record.status
+            report.computed += 1
+            counts[record.status] += 1
+            futures.pop(point.index, None)  # its dependents (warm starts) are submitted already
+            future.release()
+            progress.update(
+                task, advance=1, counts=", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+            )
+    report.compute_seconds = time.perf_counter() - started
+
+
+def sweep_runs(sweep: Sweep, store: Store) -> pd.DataFrame:
+    """The stored run of each point of ``sweep`` (by run key): point, values, run_id or None."""
+    rows = [{"point": p.index, **p.values, "run_id": store.find_key(p.key)} for p in sweep.points]
+    return pd.DataFrame(rows)

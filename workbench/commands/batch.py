@@ -1,0 +1,64 @@
+"""``workbench batch SWEEP.toml``: run a parameter sweep on Dask and store every point."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from workbench.errors import InputError
+from workbench.jobs.launch import DbOption, ForceOption
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("batch")
+    def batch_command(
+        sweep_file: Path = typer.Argument(..., help="sweep file (TOML)"),
+        workers: int | None = typer.Option(
+            None, "--workers", help="LocalCluster worker processes (default: one per core)"
+        ),
+        scheduler: str | None = typer.Option(
+            None, "--scheduler", help="an existing Dask scheduler, e.g. tcp://host:8786"
+        ),
+        db: DbOption = None,
+        force: ForceOption = False,
+        as_json: bool = typer.Option(False, "--json", help="print the points as JSON"),
+        quiet: bool = typer.Option(False, "--quiet", help="no progress bar"),
+    ) -> None:
+        """Run every point of a sweep not yet stored (finished keys are skipped; rerunnable)."""
+        from workbench.batch import load_sweep, run_sweep
+        from workbench.store import open_store
+
+        try:
+            if workers is not None and workers < 1:
+                raise InputError("--workers", f"{workers} workers", "give at least 1")
+            sweep = load_sweep(sweep_file)
+            store = open_store(db)
+            report = run_sweep(
+                sweep, store, workers=workers, scheduler=scheduler, force=force,
+                show_progress=not quiet,
+            )  # fmt: skip
+        except InputError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(2) from None
+        frame = report.to_dataframe(sweep)
+        if as_json:
+            typer.echo(
+                json.dumps(frame.astype(object).where(frame.notna(), None).to_dict("records"))
+            )
+        else:
+            table = Table(title=f"sweep {sweep.name}: {sweep.command} over {len(frame)} points")
+            for column in frame.columns:
+                table.add_column(str(column))
+            for row in frame.itertuples(index=False):
+                table.add_row(*[f"{v:.6g}" if isinstance(v, float) else str(v) for v in row])
+            Console().print(table)
+        Console(stderr=True).print(
+            f"{report.status}: {report.computed} computed, {report.reused} already stored "
+            f"({report.message}) in {report.wall_seconds:.1f} s; store {store.url}"
+        )
+        if report.status != "ok":
+            raise typer.Exit(1)
