@@ -1,0 +1,38 @@
+"""Validation metrics against conservation laws and known behaviour of the model."""
+
+import numpy as np
+import pytest
+
+from workbench.design.families import family
+from workbench.design.validation import validate
+from workbench.laws import make_law
+
+
+def test_a_law_validated_against_its_own_trajectory(power_reference, truth):
+    law = family("mk-power").law_for(list(truth.values()), power_reference.parameters)
+    report = validate(law, power_reference)
+    metrics = report.metrics
+    assert report.status == "ok" and metrics["hub_reversal"] == 0.0
+    assert metrics["omega_rms_error"] < 1e-6
+    assert metrics["torque_squared_ratio"] == pytest.approx(1.0, rel=1e-4)
+    assert metrics["omega_min"] == pytest.approx(power_reference.omega.min(), rel=1e-4)
+    # ∫ M ω dt by the trapezoid on the samples vs the simulator's integrated torque work
+    run = report.run
+    keep = np.concatenate([[True], np.diff(run.t) > 0])
+    work = np.interp(power_reference.final_time, run.t[keep], run.torque_work[keep])
+    assert metrics["energy_supplied"] == pytest.approx(work, rel=1e-3)
+
+
+def test_too_weak_an_mk_law_reverses_the_hub(power_reference):
+    law = make_law("mk", torque_max=500.0, omega_0=power_reference.parameters.omega_0)
+    metrics = validate(law, power_reference).metrics
+    assert metrics["hub_reversal"] == 1.0 and metrics["omega_min"] < 0
+
+
+def test_torque_switched_off_early_leaves_an_undamped_arm_oscillation(power_reference):
+    """M = 3 kN m until t = 12 s (arms just straight, still swinging), then none."""
+    law = make_law("tabulated", times=[0.0, 12.0, 12.5], torques=[3000.0, 3000.0, 0.0])
+    metrics = validate(law, power_reference).metrics
+    assert metrics["torque_end_time"] == pytest.approx(12.5, abs=0.01)
+    assert metrics["residual_alpha_amplitude"] > 0.05
+    assert metrics["residual_decays"] == 0.0  # no damping: a harmonic oscillator
