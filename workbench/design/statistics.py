@@ -16,4 +16,6 @@ def wilson_interval(successes: int, runs: int, z: float = Z95) -> tuple[float, f
     denominator = 1 + z**2 / runs
     centre = (share + z**2 / (2 * runs)) / denominator
     half = z * math.sqrt(share * (1 - share) / runs + z**2 / (4 * runs**2)) / denominator
-    return max(0.0, centre - half), min(1.0, centre + half)
+    low = 0.0 if successes == 0 else max(0.0, centre - half)
+    high = 1.0 if successes == runs else min(1.0, centre + half)
+    return low, high
