@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from workbench.design.families import family
+from workbench.design.figures import law_comparison_figure
 from workbench.design.validation import validate
 from workbench.laws import make_law
 
@@ -36,3 +37,13 @@ def test_torque_switched_off_early_leaves_an_undamped_arm_oscillation(power_refe
     assert metrics["torque_end_time"] == pytest.approx(12.5, abs=0.01)
     assert metrics["residual_alpha_amplitude"] > 0.05
     assert metrics["residual_decays"] == 0.0  # no damping: a harmonic oscillator
+
+
+def test_figure_shows_the_optimum_and_each_law_side_by_side(power_reference):
+    law = make_law("mk", torque_max=3000.0, omega_0=power_reference.parameters.omega_0)
+    run = validate(law, power_reference).run
+    fig = law_comparison_figure(power_reference, {"mk": run})
+    names = [trace.name for trace in fig.data]
+    assert names.count("mk") == 4 and len(fig.data) == 8  # M(t), ω(t), α(t), M(ω) each
+    torque_trace = fig.data[4]
+    assert np.array_equal(torque_trace.y, run.torque)

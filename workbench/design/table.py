@@ -169,6 +169,10 @@ def _latex_escape(text: str) -> str:
     return text
 
 
+def _latex_unit(unit: str) -> str:
+    return "" if unit == "1" else unit
+
+
 def latex_table(frame: pd.DataFrame) -> str:
     """A LaTeX tabular: case, law, mode, parameters with units, fit error, key metrics."""
     lines = [
@@ -180,7 +184,7 @@ def latex_table(frame: pd.DataFrame) -> str:
     ]
     for row in frame.to_dict("records"):
         parameters = ", ".join(
-            f"{_latex_escape(name)} = {row[name]:.6g} {row[name + '_unit']}"
+            f"{_latex_escape(name)} = {row[name]:.6g} {_latex_unit(row[name + '_unit'])}"
             for name in UNITS
             if row[f"{name}_unit"]
         )
