@@ -123,6 +123,24 @@ def run_sweep(
     return report
 
 
+def _outcome(sweep: Sweep, point, future):
+    """The point's record, ready to store, and whether it was warm-started."""
+    try:
+        outcome: PointOutcome = future.result()
+    except Exception as error:  # the task was lost more often than `retries`
+        record = failed_record(
+            sweep.command, point.case, sweep.options, "error", f"lost: {_first_line(error)}"
+        )
+        outcome = PointOutcome(record)
+    record = outcome.record
+    record.key = point.key
+    record.payload = {
+        **record.payload,
+        "sweep": {"name": sweep.name, "point": point.index, "values": point.values},
+    }
+    return record, outcome.warm_started
+
+
 def _run_points(sweep, pending, store, client, report, show_progress) -> None:
     from distributed import as_completed
 
@@ -150,37 +168,41 @@ def _run_points(sweep, pending, store, client, report, show_progress) -> None:
                TimeElapsedColumn(), TextColumn("{task.fields[counts]}"))  # fmt: skip
     counts: Counter = Counter()
     started = time.perf_counter()
+    unsaved: list[tuple] = []
+
+    def flush() -> None:  # one transaction for the results that arrived together
+        try:
+            run_ids = store.save_many([record for _, record in unsaved])
+        except StoreError:
+            for other in futures.values():
+                other.cancel()
+            raise
+        for (point, record), run_id in zip(unsaved, run_ids, strict=True):
+            report.run_ids[point.index] = run_id
+            report.statuses[point.index] = record.status
+        unsaved.clear()
+
     with Progress(*columns, console=console, transient=False) as progress:
         task = progress.add_task(sweep.name, total=len(pending), counts="")
-        for future in as_completed(list(futures.values())):
-            point = by_key[future.key]
-            try:
-                outcome: PointOutcome = future.result()
-            except Exception as error:  # the task was lost more often than `retries`
-                record = failed_record(
-                    sweep.command, point.case, sweep.options, "error",
-                    f"lost: {_first_line(error)}",
-                )  # fmt: skip
-                outcome = PointOutcome(record)
-            record = outcome.record
-            record.key = point.key
-            if outcome.warm_started:
-                record.parent = report.run_ids.get(point.neighbour)
-            record.payload = {**record.payload, "sweep": {"name": sweep.name, "point": point.index,
-                                                          "values": point.values}}  # fmt: skip
-            try:
-                report.run_ids[point.index] = store.save(record)
-            except StoreError:
-                for other in futures.values():
-                    other.cancel()
-                raise
-            report.statuses[point.index] = record.status
-            report.computed += 1
-            counts[record.status] += 1
-            futures.pop(point.index, None)  # its dependents (warm starts) are submitted already
-            future.release()
+        arrivals = as_completed(list(futures.values())).batches()
+        for batch in arrivals:
+            for future in sorted(batch, key=lambda f: by_key[f.key].index):
+                point = by_key[future.key]
+                record, warm_started = _outcome(sweep, point, future)
+                if warm_started:
+                    if any(p.index == point.neighbour for p, _ in unsaved):
+                        flush()
+                    record.parent = report.run_ids.get(point.neighbour)
+                unsaved.append((point, record))
+                counts[record.status] += 1
+                futures.pop(point.index, None)  # its dependents are submitted already
+                future.release()
+            flush()
+            report.computed = sum(counts.values())
             progress.update(
-                task, advance=1, counts=", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+                task,
+                completed=report.computed,
+                counts=", ".join(f"{n} {s}" for s, n in sorted(counts.items())),
             )
     report.compute_seconds = time.perf_counter() - started
 

@@ -69,58 +69,69 @@ class Store:
             return sqlite_insert(table).on_conflict_do_nothing()
         raise StoreError(f"store {self.url}", f"dialect {dialect} is not supported")
 
-    def save(self, record: RunRecord) -> str:
-        """Store ``record`` in one transaction; fills and returns its run id (and key, created)."""
+    def _rows(self, record: RunRecord) -> dict:
+        """The table rows of one record (run id, key and created time chosen here)."""
         if record.kind not in RUN_KINDS:
             raise InputError("record.kind", f"unknown kind {record.kind!r}", f"use {RUN_KINDS}")
         version_text = record.software_version or software_version()
         key = record.key or run_key(record.kind, record.case, record.options, version_text)
         run_id = uuid.uuid4().hex
-        created = datetime.now(UTC)
         case = json_safe(record.case)
         case_hash = content_hash(case)
-        blobs = [
-            {"run_id": run_id, "name": name, "rows": len(frame), "format": FORMAT,
-             "data": frame_to_parquet(frame)}
-            for name, frame in record.trajectories.items()
-        ]  # fmt: skip
+        run = {
+            "id": run_id,
+            "key": key,
+            "kind": record.kind,
+            "status": record.status,
+            "message": record.message,
+            "case_name": record.case_name,
+            "case_hash": case_hash,
+            "options": json_safe(record.options),
+            "payload": json_safe(record.payload),
+            "timings": json_safe(record.timings),
+            "software_version": version_text,
+            "created": datetime.now(UTC),
+            "parent": record.parent,
+        }
+        return {
+            "case": {"hash": case_hash, "name": record.case_name, "definition": case},
+            "run": run,
+            "metrics": [
+                {"run_id": run_id, "name": name, "value": _finite_or_none(value)}
+                for name, value in record.metrics.items()
+            ],
+            "trajectories": [
+                {"run_id": run_id, "name": name, "rows": len(frame), "format": FORMAT,
+                 "data": frame_to_parquet(frame)}
+                for name, frame in record.trajectories.items()
+            ],
+        }  # fmt: skip
+
+    def save(self, record: RunRecord) -> str:
+        """Store ``record`` in one transaction; fills and returns its run id (and key, created)."""
+        return self.save_many([record])[0]
+
+    def save_many(self, records: list[RunRecord]) -> list[str]:
+        """Store several records in one transaction (all or none); their run ids in order."""
+        rows = [self._rows(record) for record in records]
+        if not rows:
+            return []
         try:
             with self.engine.begin() as connection:
-                connection.execute(
-                    self._insert(CaseRow.__table__),
-                    {"hash": case_hash, "name": record.case_name, "definition": case},
-                )
-                connection.execute(
-                    RunRow.__table__.insert(),
-                    {
-                        "id": run_id,
-                        "key": key,
-                        "kind": record.kind,
-                        "status": record.status,
-                        "message": record.message,
-                        "case_name": record.case_name,
-                        "case_hash": case_hash,
-                        "options": json_safe(record.options),
-                        "payload": json_safe(record.payload),
-                        "timings": json_safe(record.timings),
-                        "software_version": version_text,
-                        "created": created,
-                        "parent": record.parent,
-                    },
-                )
-                metrics = [
-                    {"run_id": run_id, "name": name, "value": _finite_or_none(value)}
-                    for name, value in record.metrics.items()
-                ]
-                if metrics:
-                    connection.execute(MetricRow.__table__.insert(), metrics)
-                if blobs:
-                    connection.execute(TrajectoryRow.__table__.insert(), blobs)
+                for row in rows:
+                    connection.execute(self._insert(CaseRow.__table__), row["case"])
+                    connection.execute(RunRow.__table__.insert(), row["run"])
+                    if row["metrics"]:
+                        connection.execute(MetricRow.__table__.insert(), row["metrics"])
+                    if row["trajectories"]:
+                        connection.execute(TrajectoryRow.__table__.insert(), row["trajectories"])
         except DBAPIError as error:
             raise _write_error(error, self.url) from None
-        record.run_id, record.key, record.created = run_id, key, created
-        record.software_version = version_text
-        return run_id
+        for record, row in zip(records, rows, strict=True):
+            run = row["run"]
+            record.run_id, record.key, record.created = run["id"], run["key"], run["created"]
+            record.software_version = run["software_version"]
+        return [row["run"]["id"] for row in rows]
 
     def resolve(self, run_id: str) -> str:
         """The full run id of ``run_id`` or of a unique prefix of one; InputError otherwise."""
