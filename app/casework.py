@@ -179,7 +179,7 @@ def _split(path: str) -> list[str | int]:
 
 
 def apply_edits(data: dict[str, Any], edits: dict[str, tuple[str, bool]]) -> dict[str, Any]:
-    """A copy of ``data`` with each path set from its text (blank text removes the entry).
+    """A copy of ``data`` with each path set from its text (blank text: the schema default).
 
     Text of a string field stays text; anything else is read as a TOML value (number, bool,
     array); text that is not one stays text, so the validator names the field.
@@ -187,18 +187,16 @@ def apply_edits(data: dict[str, Any], edits: dict[str, tuple[str, bool]]) -> dic
     out = copy.deepcopy(data)
     for path, (text, is_text) in edits.items():
         parts = _split(path)
-        node: Any = out
-        for part in parts[:-1]:
-            if isinstance(node, dict):
-                node = node.setdefault(part, {})
-            else:
-                node = node[part]
         text = (text or "").strip()
-        if not text:
-            if isinstance(node, dict):
-                node.pop(parts[-1], None)
-            continue
-        node[parts[-1]] = text if is_text else parse_value(text)
+        if not text and parts[-1] == "value" and len(parts) > 2:
+            parts = parts[:-1]  # a blank { value = ... } entry: drop the whole entry
+        parent: Any = out
+        for part in parts[:-1]:
+            parent = parent.setdefault(part, {}) if isinstance(parent, dict) else parent[part]
+        if text:
+            parent[parts[-1]] = text if is_text else parse_value(text)
+        elif isinstance(parent, dict):
+            parent.pop(parts[-1], None)
     return out
 
 

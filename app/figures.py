@@ -14,7 +14,6 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 from plotly.colors import qualitative
-from plotly.subplots import make_subplots
 
 #: Quantity -> (column names it may have, axis title with unit).
 QUANTITIES = {
@@ -89,8 +88,25 @@ def label_of(record) -> str:
     return f"{record.case_name} {record.kind} {str(record.run_id)[:8]}"
 
 
+def _stacked_axes(rows: Sequence[str], gap: float = 0.03) -> dict:
+    """Layout axes of ``rows`` stacked top to bottom on one shared time axis."""
+    height = (1 - gap * (len(rows) - 1)) / len(rows)
+    layout = {}
+    for number, quantity in enumerate(rows, start=1):
+        top = 1 - (number - 1) * (height + gap)
+        suffix = "" if number == 1 else str(number)
+        layout[f"yaxis{suffix}"] = {"domain": [top - height, top], "title": axis_title(quantity),
+                                    "anchor": f"x{suffix}"}  # fmt: skip
+        layout[f"xaxis{suffix}"] = {"anchor": f"y{suffix}", "showticklabels": number == len(rows)}
+        if number > 1:
+            layout[f"xaxis{suffix}"]["matches"] = "x"
+    layout[f"xaxis{'' if len(rows) == 1 else len(rows)}"]["title"] = "t [s]"
+    return layout
+
+
 def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -> go.Figure:
-    """The chosen quantities against time, one row each, every run and history overlaid."""
+    """The chosen quantities against time, one row each, every run and history overlaid;
+    dotted vertical lines mark each run's phase switch and events."""
     wanted = list(quantities or QUANTITIES)
     present = [
         q
@@ -98,42 +114,51 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
         if any(column(frame, q) is not None for r in records for _, frame in series_of(r))
     ]
     rows = present or other_columns(records) or ["omega"]
-    fig = make_subplots(rows=len(rows), cols=1, shared_xaxes=True, vertical_spacing=0.03)
     dashes = ("solid", "dash", "dot", "dashdot")
+    traces, shapes, notes = [], [], []
     for index, record in enumerate(records):
         color = COLORS[index % len(COLORS)]
         for number, (name, frame) in enumerate(series_of(record)):
+            shown = False
             for row, quantity in enumerate(rows, start=1):
                 values = column(frame, quantity)
                 if values is None:
                     continue
-                fig.add_scatter(
-                    x=frame["t"],
-                    y=values,
-                    mode="lines",
-                    line={"color": color, "dash": dashes[number % len(dashes)]},
-                    name=f"{label_of(record)} · {name}",
-                    legendgroup=f"{record.run_id}-{name}",
-                    showlegend=row == 1 or quantity == rows[0],
-                    row=row,
-                    col=1,
-                )
+                suffix = "" if row == 1 else str(row)
+                traces.append({
+                    "type": "scatter", "mode": "lines", "x": frame["t"].to_numpy(),
+                    "y": values.to_numpy(), "xaxis": f"x{suffix}", "yaxis": f"y{suffix}",
+                    "line": {"color": color, "dash": dashes[number % len(dashes)]},
+                    "name": f"{label_of(record)} · {name}",
+                    "legendgroup": f"{record.run_id}-{name}", "showlegend": not shown,
+                })  # fmt: skip
+                shown = True
         for t, text in event_times(record):
-            fig.add_vline(x=t, line={"color": color, "dash": "dot", "width": 1})
-            font = {"size": 10, "color": color}
-            fig.add_annotation(
-                x=t, y=1.0, yref="paper", text=text, showarrow=False, font=font, textangle=-90
+            shapes.append(
+                {
+                    "type": "line",
+                    "xref": "x",
+                    "yref": "paper",
+                    "x0": t,
+                    "x1": t,
+                    "y0": 0,
+                    "y1": 1,
+                    "line": {"color": color, "dash": "dot", "width": 1},
+                }
             )
-    for row, quantity in enumerate(rows, start=1):
-        fig.update_yaxes(title_text=axis_title(quantity), row=row, col=1)
-    fig.update_xaxes(title_text="t [s]", row=len(rows), col=1)
-    fig.update_layout(
-        height=max(320, 210 * len(rows)),
-        title="Time histories (dotted lines: phase switch and events)",
-        legend={"orientation": "h", "y": -0.08},
+            notes.append({"x": t, "xref": "x", "y": 1.0, "yref": "paper", "text": text,
+                          "showarrow": False, "textangle": -90, "xanchor": "right",
+                          "yanchor": "top", "font": {"size": 10, "color": color}})  # fmt: skip
+    layout = {
+        **_stacked_axes(rows),
+        "shapes": shapes,
+        "annotations": notes,
+        "height": max(320, 210 * len(rows)),
+        "title": {"text": "Time histories (dotted lines: phase switch and events)"},
+        "legend": {"orientation": "h", "y": -0.08},
         **LAYOUT,
-    )
-    return fig
+    }
+    return go.Figure({"data": traces, "layout": layout})
 
 
 def hamiltonian_figure(record) -> go.Figure:

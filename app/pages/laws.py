@@ -82,8 +82,12 @@ def _parameter_rows(payload: Mapping[str, Any]) -> list[dict[str, Any]]:
     rows = []
     for name, value in (payload.get("parameters", {}) or {}).items():
         row = {"parameter": name, "value": value, "unit": units.get(name, "")}
-        if isinstance(sensitivity, Mapping) and name in sensitivity:
-            row["sensitivity"] = sensitivity[name]
+        entry = sensitivity.get(name) if isinstance(sensitivity, Mapping) else None
+        if isinstance(entry, Mapping):  # cost profile of workbench.design.sensitivity
+            row["d²J/d(ln θ)²"] = entry.get("d2_cost_d_log2")
+            row["dJ/d(ln θ)"] = entry.get("d_cost_d_log")
+        elif entry is not None:
+            row["sensitivity"] = entry
         rows.append(row)
     return rows
 

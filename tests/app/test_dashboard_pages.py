@@ -1,9 +1,17 @@
-"""Every page opens in a real browser without a console error; a screenshot of each is kept."""
+"""Every page opens in a real browser without a console error; a screenshot of each is kept and
+the time from navigation to the page's content (1,000+ stored runs) is written to
+tests/artifacts/page_render_seconds.json."""
 
 from __future__ import annotations
 
+import json
+import os
+import time
+
 import pytest
-from conftest import screenshot
+from conftest import ARTIFACTS, screenshot
+from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import WebDriverWait
 
 from app.layout import PAGES
 
@@ -19,6 +27,9 @@ def _query(path: str, ids: dict) -> str:
     return f"?runs={runs[path]}" if path in runs else ""
 
 
+#: Seconds from navigation to the page's READY element (reported, not asserted).
+RENDER_SECONDS: dict[str, float] = {}
+
 #: An element each page shows once its callbacks have filled it.
 READY = {
     "/": "#case-form fieldset",
@@ -33,8 +44,18 @@ READY = {
 
 @pytest.mark.parametrize("path,title", PAGES)
 def test_page_opens_without_console_error(browser, seeded, path, title):
-    browser.driver.get(browser.server_url + path + _query(path, seeded[1]))
-    browser.wait_for_text_to_equal("h2", title, timeout=15)
-    browser.wait_for_element(READY[path], timeout=20)
+    url = browser.server_url + path + _query(path, seeded[1])
+    times = []
+    for _ in range(2):  # first visit loads the page's scripts, the second is from cache
+        start = time.perf_counter()
+        browser.driver.get(url)
+        WebDriverWait(browser.driver, 20, poll_frequency=0.02).until(
+            lambda driver: driver.find_elements(By.CSS_SELECTOR, READY[path])
+        )
+        times.append(time.perf_counter() - start)
+    assert browser.find_element("h2").text == title
+    RENDER_SECONDS[title] = {"first_visit": times[0], "second_visit": times[1],
+                             "load_average": os.getloadavg()[0]}  # fmt: skip
+    (ARTIFACTS / "page_render_seconds.json").write_text(json.dumps(RENDER_SECONDS, indent=1))
     screenshot(browser, f"page-{title.lower()}")
     assert browser.get_logs() == []

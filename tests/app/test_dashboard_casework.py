@@ -1,0 +1,94 @@
+"""Server-side case handling of the dashboard: the CLI's validators, the field an error names,
+size-limited uploads, and user text that is parsed as TOML values, never evaluated."""
+
+from __future__ import annotations
+
+import base64
+import copy
+
+import pytest
+
+from app import casework
+from app.equations import case_equations
+from problems.spinweb.cases import case_from_dict
+from problems.spinweb.ocp_case import load_web_ocp
+from workbench.errors import InputError
+from workbench.fe.case import fe_section
+from workbench.ocp.casefile import load_case_data
+
+
+def _cli_error(call) -> str:
+    with pytest.raises(InputError) as error:
+        call()
+    return str(error.value)
+
+
+def _edited(label: str, path: str, text: str, is_text: bool = False) -> tuple[dict, dict]:
+    data = casework.read_catalogue_case(label)
+    return data, casework.apply_edits(data, {path: (text, is_text)})
+
+
+@pytest.mark.parametrize(
+    "label,path,text,loader",
+    [
+        ("cases/yoyo.toml", "parameters/initial_length/value", "1000", case_from_dict),
+        ("cases/web-mk.toml", "simulation/t_end", "-5", case_from_dict),
+        ("cases/web-case1.toml", "parameters/omega_min/value", "-1",
+         lambda d: load_web_ocp(d, "case")),
+        ("cases/fe-yoyo.toml", "fe/mesh_width", "0", lambda d: fe_section(d["fe"])),
+        ("benchmarks/hager.toml", "phase/0/nodes", "1", lambda d: load_case_data(d, "case")),
+    ],
+)  # fmt: skip
+def test_validation_is_the_cli_loaders_and_names_the_field(label, path, text, loader):
+    original, data = _edited(label, path, text)
+    error = casework.validate_case(data)
+    assert str(error) == _cli_error(lambda: loader(copy.deepcopy(data)))
+    assert casework.field_for_error(error, casework.editable_fields(original)) == path
+    assert casework.validate_case(original) is None
+
+
+def test_every_shipped_case_is_valid_and_has_equations():
+    for label in casework.catalogue():
+        data = casework.read_catalogue_case(label)
+        assert casework.validate_case(data) is None, label
+        assert "$" in case_equations(data) or casework.case_kind(data) == "benchmark-ocp"
+
+
+def test_user_text_is_never_evaluated():
+    # a number field given code stays that text, and the pydantic schema rejects it
+    _, data = _edited("cases/yoyo.toml", "parameters/web_mass/value", "__import__('os').getpid()")
+    assert data["parameters"]["web_mass"]["value"] == "__import__('os').getpid()"
+    assert "web_mass" in str(casework.validate_case(data))
+    # an expression field goes to the allowlisted parser, which refuses unknown functions
+    _, data = _edited("benchmarks/hager.toml", "phase/0/dynamics/x", "__import__('os')", True)
+    error = casework.validate_case(data)
+    assert "unknown function '__import__'" in str(error)
+    fields = casework.editable_fields(casework.read_catalogue_case("benchmarks/hager.toml"))
+    assert casework.field_for_error(error, fields) == "phase/0/dynamics/x"
+
+
+def test_blank_field_falls_back_to_the_schema_default():
+    data = casework.read_catalogue_case("cases/web-case1.toml")
+    paths = {field.path: field for field in casework.editable_fields(data)}
+    assert paths["ocp/rate_weight"].text == "" and paths["ocp/rate_weight"].placeholder == "0.0"
+    edited = casework.apply_edits(data, {"parameters/omega_min/value": ("", False)})
+    assert "omega_min" not in edited["parameters"]
+
+
+def _upload(text: str) -> str:
+    return "data:application/octet-stream;base64," + base64.b64encode(text.encode()).decode()
+
+
+def test_upload_is_parsed_by_toml_and_size_limited():
+    path = casework.catalogue()["cases/yoyo.toml"]
+    text = path.read_text()
+    assert casework.parse_upload(_upload(text), "yoyo.toml") == casework.read_catalogue_case(
+        "cases/yoyo.toml"
+    )
+    too_big = text + "#" * casework.MAX_UPLOAD_BYTES
+    with pytest.raises(InputError, match="larger than 64 kB"):
+        casework.parse_upload(_upload(too_big), "big.toml")
+    with pytest.raises(InputError, match="invalid TOML"):
+        casework.parse_upload(_upload("[parameters\nweb_mass = 1"), "bad.toml")
+    with pytest.raises(InputError, match="not a UTF-8 text file"):
+        casework.parse_upload("data:x;base64,//79", "binary.toml")
