@@ -22,6 +22,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from workbench.errors import InputError
 from workbench.jobs.registry import failed_record
 from workbench.store import Store, StoreError
+from workbench.store.store import QUERY_COLUMNS
 
 from .sweep import Sweep
 from .tasks import WARM_KINDS, PointOutcome, run_point, warm_up
@@ -43,13 +44,19 @@ class SweepReport:
     wall_seconds: float = 0.0
     compute_seconds: float = 0.0
 
-    def to_dataframe(self, sweep: Sweep) -> pd.DataFrame:
+    def to_dataframe(self, sweep: Sweep, store: Store | None = None) -> pd.DataFrame:
+        """One row per point: values, status, run id and (given the store) the run's metrics."""
         rows = [
             {"point": p.index, **p.values, "status": self.statuses.get(p.index),
              "run_id": self.run_ids.get(p.index)}
             for p in sweep.points
         ]  # fmt: skip
-        return pd.DataFrame(rows)
+        frame = pd.DataFrame(rows)
+        if store is None or not self.run_ids:
+            return frame
+        runs = store.query(run_ids=list(self.run_ids.values()))
+        metrics = runs.drop(columns=[c for c in runs.columns if c in QUERY_COLUMNS[1:]])
+        return frame.merge(metrics, on="run_id", how="left")
 
 
 def _first_line(error: BaseException) -> str:

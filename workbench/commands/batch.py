@@ -12,6 +12,9 @@ from rich.table import Table
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption
 
+#: Metrics shown in the sweep table when present (all are in --json).
+SHOWN_METRICS = ("objective", "omega_min", "straight_time", "torque_peak", "fit_error")
+
 
 def register(app: typer.Typer) -> None:
     @app.command("batch")
@@ -44,16 +47,18 @@ def register(app: typer.Typer) -> None:
         except InputError as error:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(2) from None
-        frame = report.to_dataframe(sweep)
+        frame = report.to_dataframe(sweep, store)
         if as_json:
-            typer.echo(
-                json.dumps(frame.astype(object).where(frame.notna(), None).to_dict("records"))
-            )
+            rows = frame.astype(object).where(frame.notna(), None).to_dict("records")
+            typer.echo(json.dumps(rows))
         else:
+            metrics = [name for name in SHOWN_METRICS if name in frame][:3]
+            shown = frame[["point", *sweep.parameters, "status", *metrics, "run_id"]].copy()
+            shown["run_id"] = shown["run_id"].map(lambda value: value[:12] if value else "")
             table = Table(title=f"sweep {sweep.name}: {sweep.command} over {len(frame)} points")
-            for column in frame.columns:
+            for column in shown.columns:
                 table.add_column(str(column))
-            for row in frame.itertuples(index=False):
+            for row in shown.itertuples(index=False):
                 table.add_row(*[f"{v:.6g}" if isinstance(v, float) else str(v) for v in row])
             Console().print(table)
         Console(stderr=True).print(
