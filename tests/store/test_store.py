@@ -116,7 +116,7 @@ def test_the_schema_is_migrated_to_the_newest_revision_on_open(any_store_url):
 
 
 def test_two_processes_writing_at_once_lose_nothing(any_store_url):
-    open_store(any_store_url).close()
+    # both start on an empty database: the schema migration itself is raced too
     writers = [_writer(any_store_url, 25, tag) for tag in ("left", "right")]
     assert [writer.wait(timeout=120) for writer in writers] == [0, 0]
     store = open_store(any_store_url)
