@@ -80,7 +80,8 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(2) from None
         record = launched.record
-        summary, metrics = record.payload["summary"], record.metrics
+        summary = record.payload["summary"]
+        metrics = {"objective": float("nan"), "max_defect": float("nan"), **record.metrics}
         solution = launched.objects.get("solution")
         if plot is not None and solution is not None and solution.phases:
             units = launched.objects["case"].units
@@ -90,6 +91,8 @@ def register(app: typer.Typer) -> None:
             typer.echo(json.dumps({**summary, "run_id": record.run_id}))
         else:
             typer.echo(f"{summary['problem']}: {record.status} ({record.message})")
+            for line in summary.get("diagnosis", []):
+                typer.echo(f"  diagnosis: {line}")
             typer.echo(
                 f"objective {metrics['objective']:.12g}, max defect {metrics['max_defect']:.2e}, "
                 f"{metrics['iterations']:.0f} iterations, setup {metrics['setup_seconds']:.3f} s, "

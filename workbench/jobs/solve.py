@@ -29,6 +29,8 @@ class LoadedOCP:
     solver: Any
     extra: Any
     units: dict[str, str] | None = None
+    #: The web cases' robust pipeline (budget, continuation, diagnosis); None: plain ``solve``.
+    web_case: Any = None
 
 
 def load(case: dict, source: str) -> LoadedOCP:
@@ -38,7 +40,9 @@ def load(case: dict, source: str) -> LoadedOCP:
     if is_web_ocp(case):
         web_case = load_web_ocp(case, source)
         problem = web_case.problem
-        return LoadedOCP(problem.name, problem, web_case.solver, web_case.summary, web_case.units)
+        return LoadedOCP(
+            problem.name, problem, web_case.solver, web_case.summary, web_case.units, web_case
+        )
     problem, spec = load_case_data(case, source)
     return LoadedOCP(problem.name, problem, spec.solver, None)
 
@@ -76,6 +80,7 @@ def execute(
     Metrics: objective, iterations, solve/setup seconds, max_defect, hamiltonian_variation and,
     for web cases, switch_time, torque_peak, omega_min; one trajectory per phase.
     """
+    from problems.spinweb.pipeline import solve_web_case
     from workbench.ps.solve import solve
 
     settings = checked_options(options, OPTIONS, "solve")
@@ -92,7 +97,10 @@ def execute(
             fraction = item.iteration / max(solver_options.max_mesh_iterations, 1)
             progress(min(fraction, 1.0), f"mesh pass {item.iteration}: error {item.max_error:.1e}")
 
-    solution = solve(loaded.problem, solver_options, previous=previous, progress=report)
+    if loaded.web_case is not None:
+        solution = solve_web_case(loaded.web_case, solver_options, report, previous=previous)
+    else:
+        solution = solve(loaded.problem, solver_options, previous=previous, progress=report)
     summary = solution.summary()
     if loaded.extra is not None and solution.phases:
         summary.update(loaded.extra(solution))

@@ -116,6 +116,8 @@ class Solution:
     #: Raw primal and dual values in the transcription's ordering (for warm starts).
     values: np.ndarray | None = None
     lam_g: np.ndarray | None = None
+    #: Why an unsolved case failed, one finding per line (e.g. an infeasibility diagnosis).
+    diagnosis: list[str] = field(default_factory=list)
 
     @property
     def success(self) -> bool:
@@ -169,4 +171,5 @@ class Solution:
             ],
             "hamiltonian_variation": self.hamiltonian_variation(),
             "mesh_history": [vars(item) for item in self.mesh_history],
+            "diagnosis": self.diagnosis,
         }

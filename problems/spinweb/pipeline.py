@@ -1,0 +1,90 @@
+"""The robust solve of a web OCP case: budget check, direct solve, continuation, diagnosis.
+
+1. The angular-momentum budget (:mod:`.diagnosis`) is checked first; a case outside it is
+   reported infeasible without an NLP solve.
+2. The direct solve: the simulated first guess, then hp refinement (``solve``).
+3. If that fails, continuation in ω_min: the problem is re-solved on the case's first mesh for
+   ω_min rising from half the target to the target, each step warm-started from the previous
+   one, and the last step is refined from there.
+4. If the case is still unsolved, the diagnosis lines (budget, elastic solve) are attached to the
+   solution (``Solution.diagnosis``) and printed by ``workbench solve``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+
+from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.ps.solution import MeshIteration, Solution
+from workbench.ps.solve import solve
+
+from .diagnosis import diagnose, momentum_budget
+from .ocp import apply_simulation_guess, guess_simulation, web_ocp
+from .ocp_case import WebOCPCase
+
+#: ω_min values of the continuation, as fractions of the target (the last step is the target).
+CONTINUATION_FRACTIONS = (0.5, 0.75, 0.9, 1.0)
+
+
+def solve_web_case(
+    case: WebOCPCase,
+    options: SolveOptions,
+    progress: Callable[[MeshIteration], None] | None = None,
+    continuation: bool = True,
+    previous: Solution | None = None,
+) -> Solution:
+    """Solve ``case`` by the steps of the module docstring (``previous``: a warm start)."""
+    budget = momentum_budget(case.parameters)
+    if not budget.feasible:
+        return Solution(
+            problem=case.problem.name,
+            status="infeasible",
+            message=budget.message(),
+            objective=float("nan"),
+            iterations=0,
+            setup_seconds=0.0,
+            solve_seconds=0.0,
+            backend=options.solver,
+            phases=[],
+            diagnosis=[budget.message()],
+        )
+    solution = solve(case.problem, options, previous=previous, progress=progress)
+    if solution.success or not continuation:
+        return _diagnosed(case, solution)
+    continued = continuation_solve(case, options, progress)
+    if continued.success:
+        continued.message += f" (by continuation in omega_min after: {solution.message})"
+        return continued
+    return _diagnosed(case, solution)
+
+
+def _diagnosed(case: WebOCPCase, solution: Solution) -> Solution:
+    if not solution.success:
+        solution.diagnosis = diagnose(case.parameters, case.ocp)
+    return solution
+
+
+def continuation_solve(
+    case: WebOCPCase,
+    options: SolveOptions,
+    progress: Callable[[MeshIteration], None] | None = None,
+) -> Solution:
+    """ω_min continuation (step 3): fixed-mesh steps, then refinement of the target."""
+    target = case.parameters.omega_min
+    previous = None
+    for fraction in CONTINUATION_FRACTIONS[:-1]:
+        step = _problem_with_omega_min(case, fraction * target)
+        step_solution = solve_on_mesh(step, replace(options, refine=False), previous=previous)
+        if not step_solution.success:
+            return step_solution
+        previous = step_solution
+    return solve(case.problem, options, previous=previous, progress=progress)
+
+
+def _problem_with_omega_min(case: WebOCPCase, omega_min: float):
+    """The case's problem for another ω_min, with its own simulated first guess."""
+    parameters = case.parameters.model_copy(update={"omega_min": float(omega_min)})
+    problem = web_ocp(parameters, case.ocp, case.problem.name)
+    apply_simulation_guess(problem, guess_simulation(parameters, case.ocp))
+    return problem
