@@ -62,7 +62,7 @@ def fit_benchmark(reference):
 
 def robustness_benchmark(law, reference, samples: int):
     parameters, t_f = reference.parameters, reference.final_time
-    options = RobustnessOptions(samples=samples, seed=1, workers=2, chunk=256)
+    options = RobustnessOptions(samples=samples, seed=1, workers=2)
     parallel, report = _timed(lambda: run_robustness(law, parameters, t_f, options))
     serial_options = options.model_copy(update={"workers": 1})
     serial, again = _timed(lambda: run_robustness(law, parameters, t_f, serial_options))
@@ -93,7 +93,7 @@ def robustness_benchmark(law, reference, samples: int):
 
 def compare(reference, samples: int):
     print(f"3. thesis claim, {samples} samples each (seed 1), laws closed-loop fitted to case 1:")
-    options = RobustnessOptions(samples=samples, seed=1, workers=2, chunk=256)
+    options = RobustnessOptions(samples=samples, seed=1, workers=2)
     for key in ("mk", "mk-power", "mk-modified"):
         chosen = family(key)
         curve = fit_curve(chosen, reference)

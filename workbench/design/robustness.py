@@ -6,9 +6,11 @@ carries a 95 % Wilson interval.  Margin curves: the success rate with the delay 
 value of ``delay_grid``, and with M̂ scaled by each value of ``scale_grid``, each over the first
 ``margin_samples`` samples (common random numbers, so the curves are not noisier than needed).
 
-All runs are lanes of :func:`~workbench.design.sampled_batch.run_sampled`, cut into fixed
-chunks of ``chunk`` lanes and spread over a process pool: the chunks do not depend on the number
-of workers, so results are bit-for-bit the same for any ``workers`` and any seed repeat.
+All runs are lanes of :func:`~workbench.design.sampled_batch.run_sampled`, cut into chunks of
+``chunk`` lanes (default: two halves; large chunks keep NumPy's per-step overhead low) and
+spread over a process pool.  The chunks do not depend on the number of workers, and a lane's
+arithmetic does not depend on its chunk, so results are bit-for-bit the same for any
+``workers`` and any seed repeat.
 """
 
 from __future__ import annotations
@@ -51,7 +53,9 @@ class RobustnessOptions(BaseModel):
     margin_samples: int = Field(50, ge=1)
     step: float = Field(0.02, gt=0, description="controller and RK4 step [s]")
     workers: int | None = Field(None, ge=1, description="processes; default min(2, CPUs)")
-    chunk: int = Field(128, ge=1, description="lanes per batch")
+    chunk: int | None = Field(
+        None, ge=1, description="lanes per batch; default half the lanes, at most 2048"
+    )
 
 
 @dataclass
@@ -167,21 +171,22 @@ def run_robustness(
     samples = draw_samples(parameters, options.uncertainty, options.samples, options.seed)
     lanes = _lanes(samples, options)
     ids = lanes["sample"].to_numpy()
+    size = options.chunk or min(2048, -(-len(lanes) // 2))
     chunks = [
         _Chunk(
-            [samples.parameters[i] for i in ids[start : start + options.chunk]],
+            [samples.parameters[i] for i in ids[start : start + size]],
             law,
-            lanes["scale"].to_numpy()[start : start + options.chunk],
-            samples.gain[ids[start : start + options.chunk]],
-            lanes["delay"].to_numpy()[start : start + options.chunk],
-            samples.noise_sigma[ids[start : start + options.chunk]],
-            ids[start : start + options.chunk],
+            lanes["scale"].to_numpy()[start : start + size],
+            samples.gain[ids[start : start + size]],
+            lanes["delay"].to_numpy()[start : start + size],
+            samples.noise_sigma[ids[start : start + size]],
+            ids[start : start + size],
             options.seed,
             options.uncertainty.noise_period,
             final_time,
             options.step,
         )
-        for start in range(0, len(lanes), options.chunk)
+        for start in range(0, len(lanes), size)
     ]
     summaries = _map(chunks, options.workers, progress)
     floor = parameters.omega_min if options.omega_floor is None else options.omega_floor
