@@ -1,10 +1,11 @@
 """The job process behind each batch worker, so a point over its time limit can be killed.
 
 ``python -m workbench.batch.child`` reads length-prefixed pickles ``(kind, case, source, options,
-extra)`` from stdin and answers each with ``(record, warm_state)``; a request of ``None`` is a
-ping.  File descriptor 1 is moved to stderr first, so solver logs cannot corrupt the answers.
-:class:`JobProcess` is the worker side: it starts the child, sends requests and kills the child
-when an answer does not come within the time limit.
+extra)`` from stdin and answers each with ``(record, encoded, warm_state)``: the record without its
+trajectories, which come Parquet-encoded in ``encoded`` (so the client only writes); a request of
+``None`` is a ping.  File descriptor 1 is moved to stderr first, so solver logs cannot corrupt
+the answers.  :class:`JobProcess` is the worker side: it starts the child, sends requests and
+kills the child when an answer does not come within the time limit.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ def serve() -> None:
     answers = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     from workbench.jobs.registry import execute_job
+    from workbench.store.store import encode_frames
 
     requests = sys.stdin.buffer.fileno()
     while True:
@@ -55,7 +57,9 @@ def serve() -> None:
             continue
         kind, case, source, options, extra = request
         record, objects = execute_job(kind, case, options, None, source, **extra)
-        _write(answers, (record, objects.get("solution")))
+        encoded = encode_frames(record)
+        record.trajectories = {}
+        _write(answers, (record, encoded, objects.get("solution")))
 
 
 class TimeLimitExceeded(Exception):

@@ -130,8 +130,8 @@ def run_sweep(
     return report
 
 
-def _outcome(sweep: Sweep, point, future):
-    """The point's record, ready to store, and whether it was warm-started."""
+def _outcome(sweep: Sweep, point, future) -> PointOutcome:
+    """The point's outcome with its record ready to store (key, sweep place)."""
     try:
         outcome: PointOutcome = future.result()
     except Exception as error:  # the task was lost more often than `retries`
@@ -145,7 +145,7 @@ def _outcome(sweep: Sweep, point, future):
         **record.payload,
         "sweep": {"name": sweep.name, "point": point.index, "values": point.values},
     }
-    return record, outcome.warm_started
+    return outcome
 
 
 def _run_points(sweep, pending, store, client, report, show_progress) -> None:
@@ -179,14 +179,17 @@ def _run_points(sweep, pending, store, client, report, show_progress) -> None:
 
     def flush() -> None:  # one transaction for the results that arrived together
         try:
-            run_ids = store.save_many([record for _, record in unsaved])
+            run_ids = store.save_many(
+                [outcome.record for _, outcome in unsaved],
+                [outcome.encoded for _, outcome in unsaved],
+            )
         except StoreError:
             for other in futures.values():
                 other.cancel()
             raise
-        for (point, record), run_id in zip(unsaved, run_ids, strict=True):
+        for (point, outcome), run_id in zip(unsaved, run_ids, strict=True):
             report.run_ids[point.index] = run_id
-            report.statuses[point.index] = record.status
+            report.statuses[point.index] = outcome.record.status
         unsaved.clear()
 
     with Progress(*columns, console=console, transient=False) as progress:
@@ -195,13 +198,13 @@ def _run_points(sweep, pending, store, client, report, show_progress) -> None:
         for batch in arrivals:
             for future in sorted(batch, key=lambda f: by_key[f.key].index):
                 point = by_key[future.key]
-                record, warm_started = _outcome(sweep, point, future)
-                if warm_started:
+                outcome = _outcome(sweep, point, future)
+                if outcome.warm_started:
                     if any(p.index == point.neighbour for p, _ in unsaved):
                         flush()
-                    record.parent = report.run_ids.get(point.neighbour)
-                unsaved.append((point, record))
-                counts[record.status] += 1
+                    outcome.record.parent = report.run_ids.get(point.neighbour)
+                unsaved.append((point, outcome))
+                counts[outcome.record.status] += 1
                 futures.pop(point.index, None)  # its dependents are submitted already
                 future.release()
             flush()

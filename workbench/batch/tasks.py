@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from workbench.jobs.registry import failed_record
@@ -25,6 +25,8 @@ class PointOutcome:
     record: RunRecord
     warm_state: Any = None
     warm_started: bool = False
+    #: The record's trajectories, Parquet-encoded on the worker (name -> (rows, bytes)).
+    encoded: dict = field(default_factory=dict)
 
 
 def job_process() -> JobProcess:
@@ -54,8 +56,10 @@ def run_point(
     start = time.perf_counter()
     previous = neighbour.warm_state if neighbour is not None else None
     extra = {"previous": previous} if previous is not None and kind in WARM_KINDS else {}
+    request = (kind, case, source, options, extra)
+    encoded: dict = {}
     try:
-        record, warm_state = job_process().run((kind, case, source, options, extra), time_limit)
+        record, encoded, warm_state = job_process().run(request, time_limit)
     except TimeLimitExceeded as error:
         record, warm_state = failed_record(kind, case, options, "timeout", str(error)), None
     except JobProcessDied as error:
@@ -63,4 +67,4 @@ def run_point(
     record.timings["worker"] = time.perf_counter() - start
     if kind not in WARM_KINDS:
         warm_state = None
-    return PointOutcome(record, warm_state, warm_started=bool(extra))
+    return PointOutcome(record, warm_state, warm_started=bool(extra), encoded=encoded)

@@ -69,8 +69,9 @@ class Store:
             return sqlite_insert(table).on_conflict_do_nothing()
         raise StoreError(f"store {self.url}", f"dialect {dialect} is not supported")
 
-    def _rows(self, record: RunRecord) -> dict:
-        """The table rows of one record (run id, key and created time chosen here)."""
+    def _rows(self, record: RunRecord, encoded: dict[str, tuple[int, bytes]] | None = None) -> dict:
+        """The table rows of one record (run id, key and created time chosen here); ``encoded``
+        holds trajectories already encoded elsewhere (name -> (rows, Parquet bytes))."""
         if record.kind not in RUN_KINDS:
             raise InputError("record.kind", f"unknown kind {record.kind!r}", f"use {RUN_KINDS}")
         version_text = record.software_version or software_version()
@@ -101,19 +102,22 @@ class Store:
                 for name, value in record.metrics.items()
             ],
             "trajectories": [
-                {"run_id": run_id, "name": name, "rows": len(frame), "format": FORMAT,
-                 "data": frame_to_parquet(frame)}
-                for name, frame in record.trajectories.items()
+                {"run_id": run_id, "name": name, "rows": rows, "format": FORMAT, "data": data}
+                for name, (rows, data) in {**encode_frames(record), **(encoded or {})}.items()
             ],
-        }  # fmt: skip
+        }
 
     def save(self, record: RunRecord) -> str:
         """Store ``record`` in one transaction; fills and returns its run id (and key, created)."""
         return self.save_many([record])[0]
 
-    def save_many(self, records: list[RunRecord]) -> list[str]:
-        """Store several records in one transaction (all or none); their run ids in order."""
-        rows = [self._rows(record) for record in records]
+    def save_many(self, records: list[RunRecord], encoded: list[dict] | None = None) -> list[str]:
+        """Store several records in one transaction (all or none); their run ids in order.
+
+        ``encoded[i]`` may carry record i's trajectories already encoded by
+        :func:`encode_frames` (the batch workers do that, so the client only writes)."""
+        encoded = encoded or [None] * len(records)
+        rows = [self._rows(record, extra) for record, extra in zip(records, encoded, strict=True)]
         if not rows:
             return []
         try:
@@ -250,6 +254,13 @@ class Store:
 
     def close(self) -> None:
         self.engine.dispose()
+
+
+def encode_frames(record: RunRecord) -> dict[str, tuple[int, bytes]]:
+    """The record's trajectories as (rows, Parquet bytes) by name."""
+    return {
+        name: (len(frame), frame_to_parquet(frame)) for name, frame in record.trajectories.items()
+    }
 
 
 def _finite_or_none(value) -> float | None:
