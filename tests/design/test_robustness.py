@@ -103,3 +103,9 @@ def test_bad_sample_counts_are_input_errors(web_parameters):
             1.0,
             _options(scale_grid=(0.0,)),
         )
+
+
+def test_the_first_samples_do_not_depend_on_the_sample_count(web_parameters):
+    few = draw_samples(web_parameters, UncertaintySet(), 5, seed=4)
+    many = draw_samples(web_parameters, UncertaintySet(), 50, seed=4)
+    pd.testing.assert_frame_equal(few.table(), many.table().iloc[:5], check_exact=True)

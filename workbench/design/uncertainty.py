@@ -3,8 +3,9 @@
 Physical parameters (J_hub, m_w, corner masses, r, ω₀) and the torque gain are dispersed by
 log-normal factors exp(σ z), z ~ N(0, 1) (positive values); the controller's pure time delay is
 uniform on [0, ``delay_max``]; the sensor noise is white with 1σ ``sensor_noise`` [rad/s],
-a new value every ``noise_period``.  Draws come from ``numpy.random.default_rng(seed)`` in a
-fixed order, the noise sequence of sample i from ``default_rng([seed, i])``.
+a new value every ``noise_period``.  Sample i takes row i of a standard-normal matrix from
+``numpy.random.default_rng(seed)`` (the delay through Φ(z)), so the first m samples are the
+same in every run with the seed; its noise sequence comes from ``default_rng([seed, i])``.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field
+from scipy.special import ndtr
 
 from problems.spinweb.monte_carlo import dispersed_parameters, nominal_value
 from problems.spinweb.parameters import WebParameters
@@ -64,14 +66,14 @@ def draw_samples(
     """``runs`` seeded samples of the uncertainty set around ``parameters``."""
     if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
         raise InputError("--samples", f"need a positive whole number of samples (got {runs!r})")
-    rng = np.random.default_rng(seed)
+    # one row of standard normals per sample: sample i is the same for every sample count
+    z = np.random.default_rng(seed).standard_normal((runs, len(DISPERSED) + 2))
     values = {
-        name: nominal_value(parameters, name)
-        * np.exp(getattr(uncertainty, name) * rng.standard_normal(runs))
-        for name in DISPERSED
+        name: nominal_value(parameters, name) * np.exp(getattr(uncertainty, name) * z[:, j])
+        for j, name in enumerate(DISPERSED)
     }
-    gain = np.exp(uncertainty.gain_error * rng.standard_normal(runs))
-    delay = uncertainty.delay_max * rng.uniform(size=runs)
+    gain = np.exp(uncertainty.gain_error * z[:, -2])
+    delay = uncertainty.delay_max * ndtr(z[:, -1])  # Φ(z) ~ U(0, 1)
     noise = np.full(runs, uncertainty.sensor_noise)
     return Samples(dispersed_parameters(parameters, values, runs), gain, delay, noise, seed)
 

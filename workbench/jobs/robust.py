@@ -27,7 +27,7 @@ OPTIONS = {
     "fit_run_id": None,
     "db": None,
     "mode": "closed-loop",
-    "target": 0.9,
+    "target": 0.85,
     "safety_margin": 0.25,
     "robustness": {},
 }
