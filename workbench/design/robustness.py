@@ -2,9 +2,12 @@
 
 A run succeeds when the hub never reverses, ω ≥ ω_floor throughout (default the web's ω_min),
 and at t_f |α| ≤ ``alpha_tolerance`` and |α̇| ≤ ``alpha_rate_tolerance``.  The success rate
-carries a 95 % Wilson interval.  Margin curves: the success rate with the delay fixed at each
-value of ``delay_grid``, and with M̂ scaled by each value of ``scale_grid``, each over the first
-``margin_samples`` samples (common random numbers, so the curves are not noisier than needed).
+carries a 95 % Wilson interval.  A law with an ω₀ field (Eqs. 4.1, 4.2) uses each sample's own
+initial rate: the controller reads its initial state ("0 denotes the initial state").
+
+Margin curves: the success rate with the delay fixed at each value of ``delay_grid``, and with
+M̂ scaled by each value of ``scale_grid``, each over the first ``margin_samples`` samples
+(common random numbers, so the curves are not noisier than needed).
 
 All runs are lanes of :func:`~workbench.design.sampled_batch.run_sampled`, cut into chunks of
 ``chunk`` lanes (default: two halves; large chunks keep NumPy's per-step overhead low) and
