@@ -29,7 +29,6 @@ def frame() -> html.Div:
                 [html.Span("Spin-web workbench", className="brand"), *links], className="topbar"
             ),
             dcc.Store(id="current-case", storage_type="session"),
-            dcc.Location(id="navigate", refresh="callback-nav"),
             html.Div(dash.page_container, className="page"),
         ]
     )

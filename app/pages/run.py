@@ -43,6 +43,9 @@ def layout(**_query) -> html.Div:
                     html.Progress(id="run-progress", value="0", max="100"),
                     html.Div(id="run-progress-text", className="muted"),
                     html.Div(id="run-result"),
+                    # in the page: a callback with an output outside the page would also run
+                    # when the page is rendered (Dash ignores prevent_initial_call then)
+                    dcc.Location(id="run-navigate", refresh="callback-nav"),
                 ],
                 className="panel",
             ),
@@ -87,7 +90,7 @@ def launch_job(kind: str, current: dict, options: dict, progress) -> tuple[str, 
 
 @callback(
     Output("run-result", "children"),
-    Output("navigate", "href"),
+    Output("run-navigate", "href"),
     Input("run-launch", "n_clicks"),
     State("run-kind", "value"),
     State("run-options", "value"),

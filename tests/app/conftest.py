@@ -8,6 +8,7 @@ each page go to ``tests/artifacts/`` (git-ignored).
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -65,6 +66,7 @@ def browser(seeded, tmp_path_factory):
 
     from app.main import create_app
 
+    os.environ.setdefault("SE_OFFLINE", "true")  # Selenium Manager: use chromium-driver on PATH
     if not Path(CHROMIUM).exists() or not shutil.which("chromedriver"):
         pytest.fail("chromium and chromium-driver are needed (.ci/apt-packages.d/browser.txt)")
     ARTIFACTS.mkdir(exist_ok=True)

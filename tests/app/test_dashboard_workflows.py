@@ -152,3 +152,34 @@ def test_export_downloads_the_fitted_parameters(browser, seeded, fmt):
         # the curve fit recovers the law that generated its reference run
         assert table.loc[0, name] == pytest.approx(SPOOL_LAW[name], rel=1e-3)
     assert browser.get_logs() == []
+
+
+def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seeded):
+    url, _ = seeded
+    open_page(browser, "/")
+    browser.wait_for_element("#case-form fieldset", timeout=15)
+    browser.find_element("#case-choice").click()
+    search = browser.find_element("input.dash-dropdown-search")
+    search.send_keys("web-case1")
+    option = "//label[contains(@class, 'dash-dropdown-option')][normalize-space()='{}']"
+    wait_until(
+        lambda: browser.driver.find_elements(By.XPATH, option.format("cases/web-case1.toml"))
+    )
+    browser.driver.find_element(By.XPATH, option.format("cases/web-case1.toml")).click()
+    browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=20)
+    browser.find_element("#nav-run").click()
+    browser.wait_for_contains_text("#run-case", "web-case1", timeout=10)
+    launch, cancel = browser.find_element("#run-launch"), browser.find_element("#run-cancel")
+    assert cancel.get_attribute("disabled")
+    launch.click()
+    browser.wait_for_contains_text("#run-progress-text", "starting solve of web-case1", timeout=20)
+    assert launch.get_attribute("disabled") and not cancel.get_attribute("disabled")
+    screenshot(browser, "workflow-running-job")
+    cancel.click()
+    wait_until(lambda: not launch.get_attribute("disabled"), timeout=20)
+    assert "/run" in browser.driver.current_url
+    store = open_store(url)
+    time.sleep(1.0)
+    assert store.count(kind="solve", case="web-case1") == 0
+    store.close()
+    assert browser.get_logs() == []

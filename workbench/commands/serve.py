@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import typer
 
+from workbench.errors import InputError
+
 
 def register(app: typer.Typer) -> None:
     @app.command("serve")
     def serve_command(
-        host: str = typer.Option("127.0.0.1", help="interface to listen on (localhost only)"),
+        host: str = typer.Option("127.0.0.1", help="interface to listen on (localhost default)"),
         port: int = typer.Option(8050, min=1, max=65535, help="TCP port"),
         db: str | None = typer.Option(
             None, help="store URL (default: $WORKBENCH_DB, else sqlite:///workbench.db)"
@@ -17,7 +19,13 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Serve the dashboard: cases, runs, trajectories, laws, FE web, exports."""
         from app.main import create_app
+        from app.store_access import get_store
 
         dashboard = create_app(db)
+        try:
+            get_store()  # open (and migrate) the store now: a bad --db fails here, in one line
+        except InputError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(2) from None
         typer.echo(f"workbench dashboard on http://{host}:{port}/", err=True)
         dashboard.run(host=host, port=port, debug=debug)
