@@ -90,4 +90,9 @@ def browser(seeded, tmp_path_factory):
 
 
 def screenshot(duo, name: str) -> None:
-    duo.driver.save_screenshot(str(ARTIFACTS / f"{name}.png"))
+    """The whole page (up to 4,000 px tall) as tests/artifacts/NAME.png."""
+    driver = duo.driver
+    height = driver.execute_script("return document.documentElement.scrollHeight")
+    driver.set_window_size(1400, min(max(int(height), 1000), 4000))
+    driver.save_screenshot(str(ARTIFACTS / f"{name}.png"))
+    driver.set_window_size(1400, 1000)
