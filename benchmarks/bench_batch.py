@@ -5,8 +5,8 @@
 2. A 40-point simulate sweep (MK-law web, deployment time × M̂) on a LocalCluster with 1 and with
    2 workers: wall time, speed-up (target ≥ 1.7 on 2 cores), and the per-task overhead of the
    store and the scheduler (target < 20 ms): the sweep's wall time with 1 worker minus the job
-   time measured inside the job processes, per point; also a store.save alone and a no-op task
-   round trip alone.
+   time measured inside the job processes, per point; also a store.save alone, a no-op task
+   round trip alone, and the client's CPU time per point.
 
 Clusters are started and warmed (job processes started, job modules imported) before timing;
 each timed sweep recomputes every point (``force``).  Run: ``.venv/bin/python
@@ -149,9 +149,9 @@ def sweep_on(workers: int, sweep, folder: Path) -> dict:
         scratch = open_store(f"sqlite:///{folder / f'warm-{workers}.db'}")
         run_sweep(sweep, scratch, client=client, show_progress=False)  # import the job modules
         store = open_store(f"sqlite:///{folder / f'sweep-{workers}.db'}")
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         report = run_sweep(sweep, store, client=client, show_progress=False, force=True)
-        wall = time.perf_counter() - start
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
         assert report.status == "ok", report.message
         job = sum(store.load(r).timings["simulate"] for r in report.run_ids.values())
         start = time.perf_counter()
@@ -167,7 +167,7 @@ def sweep_on(workers: int, sweep, folder: Path) -> dict:
         scratch.save(record)
         saves.append(time.perf_counter() - start)
     return {"wall": wall, "job": job, "round_trip": round_trip, "save": statistics.mean(saves),
-            "points": len(report.run_ids)}  # fmt: skip
+            "points": len(report.run_ids), "client_cpu": cpu}  # fmt: skip
 
 
 def main() -> None:
@@ -191,6 +191,11 @@ def main() -> None:
         f"  per-task overhead of store + scheduler (1 worker, wall − job time, per point): "
         f"{overhead * 1e3:.1f} ms (target < 20 ms); of it store.save {one['save'] * 1e3:.1f} ms, "
         f"no-op task round trip {one['round_trip'] * 1e3:.1f} ms"
+    )
+    print(
+        f"  client CPU per point (scheduler client, unpickling, store writes): "
+        f"{one['client_cpu'] / n * 1e3:.1f} ms with 1 worker, {two['client_cpu'] / n * 1e3:.1f} ms "
+        f"with 2 (the client shares the 2 cores with the workers)"
     )
     print(f"load average at end {os.getloadavg()[0]:.2f}")
 
