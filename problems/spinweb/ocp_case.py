@@ -3,7 +3,8 @@
 Sections (unknown ones are errors)::
 
     [case]        name, description
-    [model]       kind = "hub-coiled", pattern, coiling = "clockwise"   (as physics cases)
+    [model]       kind = "hub-coiled" (coiling = "clockwise") or "spool-coiled", pattern
+                  (as physics cases); a spool case's [ocp] is a SpoolOCPSection
     [parameters]  WebParameters entries, numbers or { value, source = "thesis"|"assumption" };
                   omega_min, omega_f, torque_bound and final_time set the OCP's bounds
     [ocp]         OCPSection: cost = "torque" | "torque-and-rate", rate_weight, free_final_time,
@@ -16,7 +17,7 @@ defaults, and a function adding the web-specific figures to a solution summary.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,11 +26,13 @@ import numpy as np
 from workbench.errors import InputError
 from workbench.ocp.casefile import SolverSpec
 from workbench.ocp.model import Problem
-from workbench.ps.solution import Solution
+from workbench.ps.mesh_solve import SolveOptions
+from workbench.ps.solution import MeshIteration, Solution
 
 from .cases import CaseSection, _validated, model_section_from_table
 from .ocp import COIL_OFF, OCPSection, apply_simulation_guess, guess_simulation, web_ocp
 from .parameters import WebParameters, web_parameters_from_table
+from .spool_ocp import SpoolOCPCase, SpoolOCPSection, build_spool_case
 
 SECTIONS = ("case", "model", "parameters", "ocp", "solver")
 
@@ -46,6 +49,17 @@ class WebOCPCase:
 
     #: SI units of the states and the control, for axis titles.
     units = {"omega": "rad/s", "alpha": "rad", "alpha_dot": "rad/s", "torque": "N m"}
+
+    def solve(
+        self,
+        options: SolveOptions,
+        progress: Callable[[MeshIteration], None] | None = None,
+        previous: Solution | None = None,
+    ) -> Solution:
+        """The robust pipeline: budget check, continuation, diagnosis (``.pipeline``)."""
+        from .pipeline import solve_web_case
+
+        return solve_web_case(self, options, progress, previous=previous)
 
     def summary(self, solution: Solution) -> dict[str, Any]:
         """Web figures for the JSON summary: switch time, torque peak, dense ω_min, and the
@@ -93,7 +107,7 @@ def is_web_ocp(data: Mapping[str, Any]) -> bool:
     return "ocp" in data
 
 
-def load_web_ocp(data: Mapping[str, Any], source: str = "case") -> WebOCPCase:
+def load_web_ocp(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | SpoolOCPCase:
     """Validate a parsed web OCP case and build its problem with the simulated first guess."""
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
@@ -103,13 +117,16 @@ def load_web_ocp(data: Mapping[str, Any], source: str = "case") -> WebOCPCase:
     try:
         meta = _validated(CaseSection, data.get("case", {}), "[case]")
         model = model_section_from_table(data.get("model", {}))
-        if model.kind != "hub-coiled" or model.coiling != "clockwise":
-            raise InputError("[model]", "the web OCP is built for hub-coiled, clockwise arms")
+        if model.kind == "hub-coiled" and model.coiling != "clockwise":
+            raise InputError("[model].coiling", "the web OCP is built for clockwise arms")
         parameters = web_parameters_from_table(data.get("parameters", {}), pattern=model.pattern)
-        ocp = _validated(OCPSection, data.get("ocp", {}), "[ocp]")
+        section = SpoolOCPSection if model.kind == "spool-coiled" else OCPSection
+        ocp = _validated(section, data.get("ocp", {}), "[ocp]")
         solver = _validated(SolverSpec, data.get("solver", {}), "[solver]")
     except InputError as error:
         raise InputError(f"{source}: {error.where}", error.problem, error.fix) from None
+    if model.kind == "spool-coiled":
+        return build_spool_case(meta.name or "spool", parameters, ocp, solver)
     problem = web_ocp(parameters, ocp, meta.name or "web")
     simulation = guess_simulation(parameters, ocp)
     if simulation.straight_time is None:

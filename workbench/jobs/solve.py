@@ -29,7 +29,7 @@ class LoadedOCP:
     solver: Any
     extra: Any
     units: dict[str, str] | None = None
-    #: The web cases' robust pipeline (budget, continuation, diagnosis); None: plain ``solve``.
+    #: A web or spool case; its ``.solve`` is the case's pipeline. None: plain ``solve``.
     web_case: Any = None
 
 
@@ -80,7 +80,6 @@ def execute(
     Metrics: objective, iterations, solve/setup seconds, max_defect, hamiltonian_variation and,
     for web cases, switch_time, torque_peak, omega_min; one trajectory per phase.
     """
-    from problems.spinweb.pipeline import solve_web_case
     from workbench.ps.solve import solve
 
     settings = checked_options(options, OPTIONS, "solve")
@@ -98,7 +97,7 @@ def execute(
             progress(min(fraction, 1.0), f"mesh pass {item.iteration}: error {item.max_error:.1e}")
 
     if loaded.web_case is not None:
-        solution = solve_web_case(loaded.web_case, solver_options, report, previous=previous)
+        solution = loaded.web_case.solve(solver_options, report, previous=previous)
     else:
         solution = solve(loaded.problem, solver_options, previous=previous, progress=report)
     summary = solution.summary()

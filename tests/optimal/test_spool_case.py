@@ -1,0 +1,57 @@
+"""The spool-coiled OCP (spool-case.toml): both controls, built from the physics model's rhs."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from problems.spinweb.ocp_case import load_web_ocp
+from problems.spinweb.spool_coiled import spool_rhs
+from problems.spinweb.spool_ocp import DEPLOY, SpoolOCPCase
+from workbench.mathns import NUMPY
+from workbench.ocp.casefile import read_toml
+from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.ps.numeric import PhaseFunctions
+
+CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "spool-case.toml"
+
+
+@pytest.fixture(scope="module")
+def spool():
+    case = load_web_ocp(read_toml(CASE), str(CASE))
+    return case, solve_on_mesh(case.problem, SolveOptions(refine=False))
+
+
+def test_spool_case_solves_on_its_first_mesh_with_both_controls(spool):
+    case, solution = spool
+    assert isinstance(case, SpoolOCPCase)
+    assert solution.status == "optimal", solution.message
+    phase = solution.phase(DEPLOY)
+    omega, phi, phi_dot, length, length_dot = phase.states[:, -1]
+    length_max = float(case.parameters.constants().max_length)
+    assert (omega, phi, phi_dot, length_dot) == pytest.approx(
+        (case.parameters.omega_f, 0.0, 0.0, 0.0), abs=1e-8
+    )
+    assert length == pytest.approx(length_max, rel=1e-10)
+    torque, tension = phase.controls
+    # M ≥ 0, nN ≥ 0 (spools only pull), up to IPOPT's bound relaxation (1e-8 of the bound)
+    assert torque.min() >= -1e-8 * case.parameters.torque_bound
+    assert tension.min() >= -1e-8 * case.ocp.tension_bound
+    assert tension.max() > 100.0  # the spools brake the arms to rest at L_max
+    # ∫ (M² + (r nN)²) dt by the LGL quadrature of the node values equals the objective.
+    r = float(case.parameters.constants().hub_radius)
+    integrand = torque**2 + (r * tension) ** 2
+    t = phase.node_time
+    assert np.trapezoid(integrand, t) == pytest.approx(solution.objective, rel=2e-2)
+
+
+def test_spool_phase_dynamics_are_the_physics_models_equations(spool):
+    """The OCP's vector field at the optimal nodes equals spool_rhs evaluated with NumPy."""
+    case, solution = spool
+    phase = solution.phase(DEPLOY)
+    functions = PhaseFunctions(case.problem, case.problem.phase(DEPLOY))
+    f = functions.along(
+        functions.dynamics, phase.states, phase.controls, np.zeros(0), phase.node_time
+    )
+    expected = np.array(spool_rhs(phase.states, phase.controls, case.parameters.constants(), NUMPY))
+    np.testing.assert_allclose(f, expected, rtol=1e-12, atol=1e-12)
