@@ -80,6 +80,7 @@ def test_robust_prints_success_rate_interval_and_margins(runner, tmp_path):
             "torque_max: must be finite",
         ),
         (["robust", "CASE", "--law", "spool"], "hub-coiled"),
+        (["fit", "CASE", "--law", "spool"], "runs on the spool-coiled model"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(runner, tmp_path, args, where):

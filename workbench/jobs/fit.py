@@ -26,6 +26,20 @@ OPTIONS = {
 }
 
 
+def _check_model(case: dict, law: str) -> None:
+    """Fail before solving when the law cannot run on the case's model."""
+    from problems.spinweb.ocp_case import is_web_ocp
+    from workbench.design.families import family
+
+    model = "hub-coiled" if is_web_ocp(case) else case.get("model", {}).get("kind", "hub-coiled")
+    if family(law).model != model:
+        raise InputError(
+            "--law",
+            f"law {law!r} runs on the {family(law).model} model, the case is {model}",
+            "pick a law of the case's model",
+        )
+
+
 def _reference(case: dict, source: str, settings: dict, timings: dict):
     from workbench.design.pipeline import reference_from_case
     from workbench.design.reference import from_record
@@ -38,6 +52,7 @@ def _reference(case: dict, source: str, settings: dict, timings: dict):
             return from_record(store.load(settings["solve_run_id"]))
         finally:
             store.close()
+    _check_model(case, settings["law"])
     return reference_from_case(case, source, timings)
 
 
