@@ -68,9 +68,8 @@ def test_omega_stays_above_its_bound_between_the_nodes(case1):
     case, solution = case1
     for phase in solution.phases:
         t = np.linspace(phase.t0, phase.tf, 50 * phase.mesh.total_nodes)
-        # Issue 4 asks for 1e-6; the interpolant dips 2.4e-6 below at the exit of the
-        # constrained arc in the straight phase (measured), so this checks 5e-6 for now.
-        assert phase.interpolate(t)["omega"].min() >= case.parameters.omega_min - 5e-6
+        # Refinement splits segments whose polynomial leaves the bound by more than mesh_tol.
+        assert phase.interpolate(t)["omega"].min() >= case.parameters.omega_min - 1e-6
 
 
 def test_torque_has_the_structure_of_fig_4_5(case1):

@@ -6,12 +6,14 @@ A segment over tolerance whose polynomials look non-smooth (the last two Legendr
 of some state or control carry more than ``SMOOTHNESS`` of its coefficient mass: a kink, a jump,
 an active constraint switching on) is halved.  A smooth one of degree N gets
 P = ⌈log(e/tol) / log N⌉ more degrees if that stays within ``max_degree``; otherwise it is split
-into max(⌈(N + P)/N_min⌉, 2) equal segments of degree N_min.  Refinement stops when every
-segment is within tolerance (and, with ``objective_tol``, the objective changed by less than that
-between the last two passes; a pass that meets the error tolerance but not the objective one is
-followed by a confirmation pass on a mesh refined to a tenth of the tolerance, or one degree
-higher everywhere), or with status ``not_converged`` and a message naming the limit reached
-(passes, segments, nodes).
+into max(⌈(N + P)/N_min⌉, 2) equal segments of degree N_min.  A segment whose polynomial
+leaves a state bound between the nodes by more than the tolerance (a junction inside it, see
+:mod:`~workbench.ps.bound_check`) is split where the excursion is largest.  Refinement stops
+when every segment is within tolerance and within its bounds (and, with ``objective_tol``, the
+objective changed by less than that between the last two passes; a pass that meets the error
+tolerance but not the objective one is followed by a confirmation pass on a mesh refined to a
+tenth of the tolerance, or one degree higher everywhere), or with status ``not_converged`` and a
+message naming the limit reached (passes, segments, nodes).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import numpy as np
 from numpy.polynomial import legendre
 
 from workbench.ocp.model import Mesh, Problem
+from workbench.ps.bound_check import segment_violations
 from workbench.ps.error_estimate import segment_errors
 from workbench.ps.lgl import lgl_rule
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
@@ -54,15 +57,25 @@ def segment_tail(phase: PhaseSolution, k: int) -> float:
 
 
 def refine_mesh(
-    phase: PhaseSolution, errors: np.ndarray, options: SolveOptions, tol: float | None = None
+    phase: PhaseSolution,
+    errors: np.ndarray,
+    options: SolveOptions,
+    tol: float | None = None,
+    violations: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Mesh:
-    """The next mesh of one phase given its segment errors (tolerance ``options.mesh_tol``)."""
+    """The next mesh of one phase given its segment errors (tolerance ``options.mesh_tol``)
+    and its bound excursions (:func:`~workbench.ps.bound_check.phase_violations`)."""
     mesh = phase.mesh
     tol = options.mesh_tol if tol is None else tol
     fractions, degrees = [mesh.fractions[0]], []
     for k, degree in enumerate(mesh.degrees):
         a, b = mesh.fractions[k], mesh.fractions[k + 1]
         error = errors[k]
+        if violations is not None and violations[0][k] > tol:
+            split = min(max(violations[1][k], a + 0.1 * (b - a)), b - 0.1 * (b - a))
+            fractions.extend([split, b])
+            degrees.extend([degree, degree])
+            continue
         if error <= tol:
             fractions.append(b)
             degrees.append(degree)
@@ -144,19 +157,31 @@ def refine(
             status, message = solution.status, f"{solution.message} (mesh pass {index})"
             break
         errors = segment_errors(problem, solution)
+        violations = segment_violations(problem, solution)
         max_error = max(float(np.max(e)) for e in errors.values())
-        history.append(_record(index, solution, max_error))
+        max_violation = max(float(np.max(v[0])) for v in violations.values())
+        history.append(_record(index, solution, max(max_error, max_violation)))
         if progress is not None:
             progress(history[-1])
         within = max_error <= options.mesh_tol
-        if within and objective_settled(history, options.objective_tol):
+        if max_violation > options.mesh_tol:
+            meshes = {
+                name: refine_mesh(
+                    solution.phase(name), errors[name], options, violations=violations[name]
+                )
+                for name in meshes
+            }
+        elif within and objective_settled(history, options.objective_tol):
             status, message = (
                 "optimal",
                 f"{solution.message}; mesh converged to {max_error:.2e} in {index + 1} passes",
             )
             break
-        next_mesh = confirmation_mesh if within else refine_mesh
-        meshes = {name: next_mesh(solution.phase(name), errors[name], options) for name in meshes}
+        else:
+            next_mesh = confirmation_mesh if within else refine_mesh
+            meshes = {
+                name: next_mesh(solution.phase(name), errors[name], options) for name in meshes
+            }
         segments = sum(m.segments for m in meshes.values())
         nodes = sum(m.total_nodes for m in meshes.values())
         if segments > options.max_segments or nodes > options.max_nodes:
