@@ -4,7 +4,7 @@
    first, not timed): target under 20 s.  Baseline: one closed-loop simulation of the fitted
    law; the ratio is the cost of the fit in simulations.
 2. A 1,000-sample robustness run of that law (uncertainty set, delay and noise included, plus
-   the margin curves: 13 × 50 more runs): target under 60 s, on a process pool of 2.  Baselines:
+   the margin curves: 15 × 50 more runs): target under 60 s, on a process pool of 2.  Baselines:
    the same run on one process (the tables must be bit-for-bit equal), and the event simulator
    with the delay wrapper (method of steps) on a few samples, extrapolated to 1,000.
 3. With ``--compare N``: the three MK-family laws, each closed-loop fitted to case 1, under the

@@ -65,7 +65,7 @@ def test_robust_prints_success_rate_interval_and_margins(runner, tmp_path):
     summary = json.loads(result.stdout.strip().splitlines()[-1])
     low, high = summary["ci95"]
     assert 0 <= low <= summary["success_rate"] <= high <= 1
-    assert len(summary["margins"]["delay"]) == 6 and len(summary["margins"]["scale"]) == 7
+    assert len(summary["margins"]["delay"]) == 6 and len(summary["margins"]["scale"]) == 9
     assert summary["parameters"]["torque_max"] == 3000.0
 
 

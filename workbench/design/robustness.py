@@ -52,7 +52,7 @@ class RobustnessOptions(BaseModel):
     alpha_tolerance: float = Field(0.05, gt=0, description="|α(t_f)| bound [rad]")
     alpha_rate_tolerance: float = Field(0.01, gt=0, description="|α̇(t_f)| bound [rad/s]")
     delay_grid: tuple[float, ...] = (0.0, 0.25, 0.5, 1.0, 1.5, 2.0)
-    scale_grid: tuple[float, ...] = (0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
+    scale_grid: tuple[float, ...] = (0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 6.0)
     margin_samples: int = Field(50, ge=1)
     step: float = Field(0.02, gt=0, description="controller and RK4 step [s]")
     workers: int | None = Field(None, ge=1, description="processes; default min(2, CPUs)")
