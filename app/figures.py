@@ -170,7 +170,7 @@ def hamiltonian_figure(record) -> go.Figure:
     fig.update_layout(
         title=f"Hamiltonian of {label_of(record)}",
         xaxis_title="t [s]",
-        yaxis_title="H [N² m² = cost rate]",
+        yaxis_title="H [cost per second, case units]",
         height=320,
         **LAYOUT,
     )

@@ -80,6 +80,26 @@ def test_invalid_parameter_shows_the_cli_message_beside_the_field(browser):
     assert browser.get_logs() == []
 
 
+def choose_case(duo, label: str) -> None:
+    """Pick ``label`` in the Cases page's dropdown (typed into its search box)."""
+    duo.wait_for_element("#case-form fieldset", timeout=15)
+    duo.find_element("#case-choice").click()
+    duo.find_element("input.dash-dropdown-search").send_keys(label.split(":")[-1].strip()[:12])
+    option = "//label[contains(@class, 'dash-dropdown-option')]"
+    option += f"[starts-with(normalize-space(), '{label}')]"
+    wait_until(lambda: duo.driver.find_elements(By.XPATH, option))
+    duo.driver.find_element(By.XPATH, option).click()
+
+
+def test_a_stored_case_opens_in_the_editor(browser, seeded):
+    open_page(browser, "/")
+    choose_case(browser, "stored: web-mk")
+    browser.wait_for_contains_text("#case-status", "web-mk (physics) is valid", timeout=20)
+    name, _ = field(browser, "name")
+    assert name.get_attribute("value") == "web-mk"
+    assert browser.get_logs() == []
+
+
 def yoyo_omega(t: np.ndarray) -> np.ndarray:
     """REFERENCES §2 yo-yo: ω = ω₀ (c − ω₀² t²)/(c + ω₀² t²), c = 1 + J_hub/(m_c r²)."""
     p = case_data("yoyo")["parameters"]
