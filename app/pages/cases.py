@@ -170,6 +170,8 @@ def edit_case(values, current):
     }
     base = current["data"]
     data = casework.apply_edits(base, edits)
+    if data == base:  # the form was (re)rendered, nothing edited: load_case already validated
+        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update, no_update
     error = casework.validate_case(data)
     fields = casework.editable_fields(base)
     target = casework.field_for_error(error, fields) if error else None

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dash
 import plotly.graph_objects as go
-from dash import Input, Output, callback, dcc, html
+from dash import Input, Output, callback, dcc, html, no_update
 
 from workbench.errors import InputError
 from workbench.fe.animation import animation_figure
@@ -38,6 +38,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                     html.Div(id="web-message", className="muted"),
                     html.Progress(id="web-progress", value="0", max="100"),
                     html.Div(id="web-progress-text", className="muted"),
+                    dcc.Store(id="web-replay"),
                 ],
                 className="panel",
             ),
@@ -61,18 +62,19 @@ def _empty(title: str) -> go.Figure:
     return fig
 
 
-def animation_of(record, progress) -> go.Figure:
-    """The FE animation of a stored run (replayed once, then cached by run id)."""
+def _key(run_id: str) -> str:
+    return f"web-animation:{run_id}"
+
+
+def replayed_animation(record, progress) -> go.Figure:
+    """Replay a stored FE run for its snapshots and cache its animation under the run id."""
     from workbench.jobs.fe import execute
 
-    cache, key = get_cache(), f"web-animation:{record.run_id}"
-    if key in cache:
-        return go.Figure(cache[key])
     progress(0.0, f"replaying FE run {str(record.run_id)[:8]} for its snapshots")
     _, objects = execute(record.case, record.case_name, {"compare": False}, progress)
     figure = animation_figure(objects["model"], objects["result"])
     figure.update_layout(height=620, **LAYOUT)
-    cache[key] = figure.to_dict()
+    get_cache()[_key(record.run_id)] = figure.to_dict()
     return figure
 
 
@@ -95,15 +97,27 @@ def show_histories(run_id):
 
 @callback(
     Output("web-animation", "figure"),
+    Output("web-replay", "data"),
     Input("web-run", "value"),
+)
+def show_animation(run_id):
+    """The cached animation at once; otherwise ask the background job to replay the run."""
+    if not run_id:
+        return _empty("Choose an FE run"), no_update
+    cached = get_cache().get(_key(run_id))
+    if cached is not None:
+        return go.Figure(cached), no_update
+    return _empty("Replaying the FE run for its animation…"), run_id
+
+
+@callback(
+    Output("web-animation", "figure", allow_duplicate=True),
+    Input("web-replay", "data"),
     background=True,
     progress=[Output("web-progress", "value"), Output("web-progress-text", "children")],
-    prevent_initial_call=False,
+    prevent_initial_call=True,
 )
-def show_animation(set_progress, run_id):
-    if not run_id:
-        return _empty("Choose an FE run")
-
+def replay_animation(set_progress, run_id):
     def progress(fraction: float, text: str) -> None:
         set_progress((str(round(100 * max(0.0, min(1.0, fraction)))), text))
 
@@ -111,7 +125,7 @@ def show_animation(set_progress, run_id):
         record = fresh_store().load(run_id)  # this runs in a job process: its own connection
         if record.kind != "fe":
             raise InputError(f"run {run_id[:8]}", f"is a {record.kind} run", "choose an FE run")
-        figure = animation_of(record, progress)
+        figure = replayed_animation(record, progress)
     except InputError as error:
         return _empty(f"No animation: {error}")
     set_progress(("100", "animation ready: press play or drag the time slider"))
