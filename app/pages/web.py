@@ -62,6 +62,14 @@ def _empty(title: str) -> go.Figure:
     return fig
 
 
+#: The animation's pause button (plotly: animate to no frame, immediately).
+PAUSE = {
+    "label": "pause",
+    "method": "animate",
+    "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}],
+}
+
+
 def _key(run_id: str) -> str:
     return f"web-animation:{run_id}"
 
@@ -73,7 +81,10 @@ def replayed_animation(record, progress) -> go.Figure:
     progress(0.0, f"replaying FE run {str(record.run_id)[:8]} for its snapshots")
     _, objects = execute(record.case, record.case_name, {"compare": False}, progress)
     figure = animation_figure(objects["model"], objects["result"])
-    figure.update_layout(height=620, **LAYOUT)
+    buttons = [*figure.layout.updatemenus[0].buttons, PAUSE]
+    figure.update_layout(
+        height=620, updatemenus=[{"type": "buttons", "buttons": buttons}], **LAYOUT
+    )
     get_cache()[_key(record.run_id)] = figure.to_dict()
     return figure
 
@@ -128,5 +139,5 @@ def replay_animation(set_progress, run_id):
         figure = replayed_animation(record, progress)
     except InputError as error:
         return _empty(f"No animation: {error}")
-    set_progress(("100", "animation ready: press play or drag the time slider"))
+    set_progress(("100", "animation ready: play, pause or drag the time slider"))
     return figure

@@ -203,3 +203,51 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
     assert store.count(kind="solve", case="web-case1") == 0
     store.close()
     assert browser.get_logs() == []
+
+
+def test_fe_animation_plays_pauses_and_scrubs_beside_the_stored_omega(browser, seeded):
+    url, ids = seeded
+    open_page(browser, f"/web?runs={ids['fe']}")
+    browser.wait_for_element("#web-animation .scatterlayer .trace", timeout=60)
+    controls = browser.driver.execute_script(
+        """const plot = document.querySelector('#web-animation .js-plotly-plot');
+        return {buttons: plot.layout.updatemenus[0].buttons.map(b => b.label),
+                steps: plot.layout.sliders[0].steps.length,
+                frames: (plot._transitionData._frames || []).length};"""
+    )
+    assert controls["buttons"] == ["play", "pause"]
+    assert controls["steps"] == controls["frames"] > 1
+    store = open_store(url)
+    history = store.load(ids["fe"]).trajectories["history"]
+    store.close()
+    traces = wait_until(lambda: figure_data(browser, "web-omega"), timeout=20)
+    omega = next(trace for trace in traces if trace["yaxis"] == "y")
+    assert np.allclose(omega["x"], history["t"]) and np.allclose(omega["y"], history["omega"])
+    screenshot(browser, "workflow-fe-animation")
+    assert browser.get_logs() == []
+
+
+def test_laws_page_shows_the_stored_rate_interval_and_margin_curves(browser, seeded):
+    url, ids = seeded
+    store = open_store(url)
+    robust, fit = store.load(ids["robust"]), store.load(ids["fit"])
+    store.close()
+    open_page(browser, f"/laws?runs={ids['fit']},{ids['robust']}")
+    browser.wait_for_element(".robust-panel .js-plotly-plot", timeout=30)
+    low, high = robust.payload["ci95"]
+    rate = browser.find_element(".robust-rate").text
+    assert f"success rate {100 * robust.payload['success_rate']:.1f} %" in rate
+    assert f"95 % interval {100 * low:.1f} – {100 * high:.1f} %" in rate
+    plots = browser.driver.find_elements(By.CSS_SELECTOR, ".robust-panel .js-plotly-plot")
+    curves = [browser.driver.execute_script(
+        "const t = arguments[0]._fullData[0]; return [Array.from(t.x), Array.from(t.y)];", plot
+    ) for plot in plots]  # fmt: skip
+    for axis, (x, y) in zip(("delay", "scale"), curves, strict=True):
+        expected = sorted(robust.payload["margins"][axis], key=lambda row: row[axis])
+        assert x == [row[axis] for row in expected]
+        assert y == [row["success_rate"] for row in expected]
+    text = browser.find_element(".fit-panel").text
+    for name, value in fit.payload["parameters"].items():
+        assert f"{name} {value:.6g}" in text
+    screenshot(browser, "workflow-laws")
+    assert browser.get_logs() == []
