@@ -189,8 +189,10 @@ def main() -> None:
     print(f"  speed-up 2 vs 1 worker: {one['wall'] / two['wall']:.2f}× (target ≥ 1.7×)")
     print(
         f"  per-task overhead of store + scheduler (1 worker, wall − job time, per point): "
-        f"{overhead * 1e3:.1f} ms (target < 20 ms); of it store.save {one['save'] * 1e3:.1f} ms, "
-        f"no-op task round trip {one['round_trip'] * 1e3:.1f} ms"
+        f"{overhead * 1e3:.1f} ms (target < 20 ms); for scale, one store.save on its own (Parquet "
+        f"encoding + its own transaction; the sweep encodes on the workers and writes arrivals "
+        f"in one transaction) {one['save'] * 1e3:.1f} ms, a no-op task round trip "
+        f"{one['round_trip'] * 1e3:.1f} ms"
     )
     print(
         f"  client CPU per point (scheduler client, unpickling, store writes): "
