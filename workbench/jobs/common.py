@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -33,7 +32,3 @@ def checked_options(options: Mapping[str, Any], defaults: Mapping[str, Any], kin
         known = ", ".join(defaults) or "none"
         raise InputError(f"{kind} options.{unknown[0]}", "unknown option", f"known: {known}")
     return {**defaults, **options}
-
-
-def finite(value: float | None) -> float:
-    return float("nan") if value is None or not math.isfinite(value) else float(value)
