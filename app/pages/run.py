@@ -33,6 +33,7 @@ def layout(**_query) -> html.Div:
                     ),  # fmt: skip
                     html.Label('Options (JSON object, e.g. {"t_end": 60})'),
                     dcc.Textarea(id="run-options", value="{}", style={"width": "100%"}),
+                    html.Div(id="run-options-hint", className="muted"),
                     html.Div(
                         [
                             html.Button("Launch", id="run-launch", n_clicks=0),
@@ -67,6 +68,20 @@ def show_case(current):
     state = "valid" if current.get("valid") else f"invalid: {current.get('message')}"
     kinds = RUN_KINDS_FOR.get(current.get("kind"), ("simulate",))
     return f"Current case: {current['name']} ({current['kind']}, {state})", kinds[0]
+
+
+@callback(Output("run-options-hint", "children"), Input("run-kind", "value"))
+def options_hint(kind):
+    """The options the chosen job accepts, with their defaults (the job module's OPTIONS)."""
+    from workbench.jobs import job_module
+
+    try:
+        defaults = getattr(job_module(kind), "OPTIONS", {})
+    except InputError as error:
+        return str(error)
+    if not defaults:
+        return f"The {kind} job takes no options."
+    return f"{kind} options and their defaults: {json.dumps(defaults)}"
 
 
 def parse_options(text: str) -> dict:

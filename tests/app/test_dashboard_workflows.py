@@ -189,6 +189,7 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
     browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=20)
     browser.find_element("#nav-run").click()
     browser.wait_for_contains_text("#run-case", "web-case1", timeout=10)
+    browser.wait_for_contains_text("#run-options-hint", '"solver": "ipopt"', timeout=10)
     launch, cancel = browser.find_element("#run-launch"), browser.find_element("#run-cancel")
     assert cancel.get_attribute("disabled")
     launch.click()
