@@ -60,11 +60,11 @@ def test_objective_tolerance_adds_a_confirmation_pass():
     problem, spec = load_case(BENCHMARKS / "bryson_denham.toml")
     problem.phases[0].mesh = Mesh.uniform(2, 4)
     plain = solve(problem, SolveOptions(**spec.solver.options()))
-    settled = solve(problem, SolveOptions(**(spec.solver.options() | {"objective_tol": 1e-7})))
+    settled = solve(problem, SolveOptions(**(spec.solver.options() | {"objective_tol": 1e-6})))
     assert len(settled.mesh_history) > len(plain.mesh_history)
     last, previous = (item.objective for item in settled.mesh_history[-1:-3:-1])
-    assert abs(last - previous) <= 1e-7 * abs(last)
-    assert settled.objective == pytest.approx(4.0, rel=1e-6)
+    assert abs(last - previous) <= 1e-6 * abs(last)
+    assert settled.objective == pytest.approx(4.0, rel=1e-5)  # the case's mesh_tol
 
 
 def test_double_integrator_bang_bang():

@@ -4,16 +4,17 @@ Each pass estimates every segment's error with
 :func:`~workbench.ps.error_estimate.segment_errors`.
 A segment over tolerance whose polynomials look non-smooth (the last two Legendre coefficients
 of some state or control carry more than ``SMOOTHNESS`` of its coefficient mass: a kink, a jump,
-an active constraint switching on) is halved.  A smooth one of degree N gets
-P = ⌈log(e/tol) / log N⌉ more degrees if that stays within ``max_degree``; otherwise it is split
-into max(⌈(N + P)/N_min⌉, 2) equal segments of degree N_min.  A segment whose polynomial
-leaves a state bound between the nodes by more than the tolerance (a junction inside it, see
-:mod:`~workbench.ps.bound_check`) is split where the excursion is largest.  Refinement stops
-when every segment is within tolerance and within its bounds (and, with ``objective_tol``, the
-objective changed by less than that between the last two passes; a pass that meets the error
-tolerance but not the objective one is followed by a confirmation pass on a mesh refined to a
-tenth of the tolerance, or one degree higher everywhere), or with status ``not_converged`` and a
-message naming the limit reached (passes, segments, nodes).
+an active constraint switching on; judged from degree ``SMOOTHNESS_MIN_DEGREE`` up) is halved.
+A smooth one of degree N gets P = ⌈log(e/tol) / log N⌉ more degrees if that stays within
+``max_degree``; otherwise it is split into max(⌈(N + P)/6⌉, 2) equal segments of degree 6.
+A segment whose polynomial leaves a state bound between the nodes by more than the tolerance
+(a junction inside it, see :mod:`~workbench.ps.bound_check`) is split where the excursion is
+largest.  Refinement stops when every segment is within tolerance and within its bounds, the
+re-integration (:mod:`~workbench.ps.verify`) confirms the tolerance and, with ``objective_tol``,
+the objective changed by less than that between the last two passes.  A pass that meets the
+error tolerance but not the others is followed by a confirmation pass on a mesh refined to a
+tenth of the tolerance (or one degree higher everywhere).  Otherwise the status is
+``not_converged``, with a message naming the limit reached (passes, segments, nodes).
 """
 
 from __future__ import annotations
@@ -33,6 +34,13 @@ from workbench.ps.solution import MeshIteration, PhaseSolution, Solution
 from workbench.ps.verify import verify
 
 SMOOTHNESS = 0.05
+#: Below this degree the coefficient tail says nothing (four coefficients of a cubic always
+#: carry a large tail), so such segments are never halved for smoothness, only p-refined.
+SMOOTHNESS_MIN_DEGREE = 5
+#: Degree of the pieces a smooth segment is split into when p-refinement would pass max_degree
+#: (Liu, Hager & Rao use N_min = 3; on the long, oscillating straight phase of the web that
+#: degree stalled refinement at 2e-4 while segments multiplied).
+SPLIT_DEGREE = 6
 #: Variation (relative to the variable's size over the phase) below which a polynomial is flat.
 VARIATION_FLOOR = 1e-6
 
@@ -80,7 +88,7 @@ def refine_mesh(
             fractions.append(b)
             degrees.append(degree)
             continue
-        if segment_tail(phase, k) > SMOOTHNESS:
+        if degree >= SMOOTHNESS_MIN_DEGREE and segment_tail(phase, k) > SMOOTHNESS:
             fractions.extend([0.5 * (a + b), b])
             degrees.extend([degree, degree])
             continue
@@ -90,9 +98,9 @@ def refine_mesh(
             fractions.append(b)
             degrees.append(degree + increase)
             continue
-        pieces = max(math.ceil((degree + increase) / options.min_degree), 2)
+        pieces = max(math.ceil((degree + increase) / SPLIT_DEGREE), 2)
         fractions.extend(a + (b - a) * np.arange(1, pieces + 1) / pieces)
-        degrees.extend([options.min_degree] * pieces)
+        degrees.extend([max(SPLIT_DEGREE, options.min_degree)] * pieces)
     fractions[-1] = 1.0
     return Mesh(tuple(float(f) for f in fractions), tuple(degrees))
 
@@ -114,6 +122,13 @@ def objective_settled(history: list[MeshIteration], tol: float | None) -> bool:
         return False
     last, previous = history[-1].objective, history[-2].objective
     return abs(last - previous) <= tol * max(abs(last), 1e-300)
+
+
+def verified(problem: Problem, solution: Solution, options: SolveOptions) -> bool:
+    """Whether re-integration (:func:`~workbench.ps.verify.verify`) confirms the mesh tolerance;
+    the defect is kept on the solution."""
+    solution.max_defect = verify(problem, solution)
+    return solution.max_defect <= options.mesh_tol
 
 
 def _record(index: int, solution: Solution, max_error: float) -> MeshIteration:
@@ -171,7 +186,11 @@ def refine(
                 )
                 for name in meshes
             }
-        elif within and objective_settled(history, options.objective_tol):
+        elif (
+            within
+            and objective_settled(history, options.objective_tol)
+            and verified(problem, solution, options)
+        ):
             status, message = (
                 "optimal",
                 f"{solution.message}; mesh converged to {max_error:.2e} in {index + 1} passes",
@@ -191,7 +210,7 @@ def refine(
                 f"(limits {options.max_segments} / {options.max_nodes}); error {max_error:.2e}"
             )
             break
-    if solution.lam_g is not None:
+    if solution.lam_g is not None and math.isnan(solution.max_defect):
         solution.max_defect = verify(problem, solution)
     solution.status, solution.message = status, message
     solution.mesh_history = history
