@@ -9,8 +9,8 @@
    round trip alone, and the client's CPU time per point.
 
 Clusters are started and warmed (job processes started, job modules imported) before timing;
-each timed sweep recomputes every point (``force``).  Run: ``.venv/bin/python
-benchmarks/bench_batch.py [--points 40]``.
+each timed sweep recomputes every point (``force``); the fastest of ``--repeats`` sweeps counts.
+Run: ``.venv/bin/python benchmarks/bench_batch.py [--points 40] [--repeats 3]``.
 """
 
 from __future__ import annotations
@@ -137,7 +137,7 @@ def _noop(x):
     return x
 
 
-def sweep_on(workers: int, sweep, folder: Path) -> dict:
+def sweep_on(workers: int, sweep, folder: Path, repeats: int) -> dict:
     from distributed import Client, LocalCluster, as_completed
 
     cluster = LocalCluster(
@@ -148,11 +148,16 @@ def sweep_on(workers: int, sweep, folder: Path) -> dict:
         client.run(warm_up)
         scratch = open_store(f"sqlite:///{folder / f'warm-{workers}.db'}")
         run_sweep(sweep, scratch, client=client, show_progress=False)  # import the job modules
-        store = open_store(f"sqlite:///{folder / f'sweep-{workers}.db'}")
-        start, cpu = time.perf_counter(), time.process_time()
-        report = run_sweep(sweep, store, client=client, show_progress=False, force=True)
-        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-        assert report.status == "ok", report.message
+        best = None
+        for k in range(repeats):  # the fastest of a few runs: the machine is shared
+            store = open_store(f"sqlite:///{folder / f'sweep-{workers}-{k}.db'}")
+            start, cpu = time.perf_counter(), time.process_time()
+            report = run_sweep(sweep, store, client=client, show_progress=False, force=True)
+            wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+            assert report.status == "ok", report.message
+            if best is None or wall < best[0]:
+                best = (wall, cpu, store, report)
+        wall, cpu, store, report = best
         job = sum(store.load(r).timings["simulate"] for r in report.run_ids.values())
         start = time.perf_counter()
         futures = [client.submit(_noop, i, pure=False) for i in range(200)]
@@ -173,20 +178,29 @@ def sweep_on(workers: int, sweep, folder: Path) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=40)
+    parser.add_argument("--repeats", type=int, default=3, help="timed sweeps per worker count")
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
     with tempfile.TemporaryDirectory() as name:
         folder = Path(name)
         trajectory_storage(folder)
         sweep = load_sweep(_sweep_file(folder, args.points))
-        one = sweep_on(1, sweep, folder)
-        two = sweep_on(2, sweep, folder)
+        one = sweep_on(1, sweep, folder, args.repeats)
+        two = sweep_on(2, sweep, folder, args.repeats)
     n = one["points"]
     overhead = (one["wall"] - one["job"]) / n
-    print(f"{n}-point simulate sweep (job time inside the job processes {one['job']:.2f} s):")
+    print(
+        f"{n}-point simulate sweep, fastest of {args.repeats} (job time inside the job processes "
+        f"{one['job']:.2f} s with 1 worker, {two['job']:.2f} s with 2):"
+    )
     print(f"  1 worker : {one['wall']:.2f} s")
     print(f"  2 workers: {two['wall']:.2f} s")
     print(f"  speed-up 2 vs 1 worker: {one['wall'] / two['wall']:.2f}× (target ≥ 1.7×)")
+    print(
+        f"  diagnostic: the same jobs took {two['job'] / one['job']:.2f}× as long with 2 workers "
+        f"(CPU contention); at equal job times the speed-up would be "
+        f"{one['wall'] / two['wall'] * two['job'] / one['job']:.2f}×"
+    )
     print(
         f"  per-task overhead of store + scheduler (1 worker, wall − job time, per point): "
         f"{overhead * 1e3:.1f} ms (target < 20 ms); for scale, one store.save on its own (Parquet "
