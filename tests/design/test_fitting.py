@@ -10,7 +10,7 @@ from workbench.design.curve_fit import fit_curve, trapezoid_weights
 from workbench.design.families import family
 from workbench.design.least_squares import minimise
 from workbench.design.pipeline import fit_law, nominal_reference
-from workbench.design.reference import from_simulation
+from workbench.design.reference import from_simulation, spool_rates
 from workbench.errors import InputError
 
 
@@ -110,3 +110,12 @@ def test_bad_inputs_are_one_line_input_errors(power_reference):
         family("mk-power").build([3000.0, float("nan")], power_reference)
     with pytest.raises(InputError, match="--mode"):
         fit_law(power_reference, "mk", "sideways")
+
+
+def test_spool_rates_read_off_a_pay_out():
+    """L = 1 + 0.5 t to t = 60 s, then 2 m/s to L = 61 m: half the travel (31 m) at 60 s."""
+    t = np.linspace(0.0, 75.0, 751)
+    length = np.where(t <= 60, 1 + 0.5 * t, 31 + 2.0 * (t - 60))
+    rates = spool_rates(t, length, np.gradient(length, t))
+    assert rates["slow_rate"] == pytest.approx(0.5, rel=1e-9)
+    assert rates["fast_rate"] == pytest.approx(2.0, rel=1e-9)

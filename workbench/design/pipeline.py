@@ -1,7 +1,7 @@
 """The fit pipeline: reference trajectory from a case or a stored run, fit, validate, record.
 
-``reference_from_case`` solves a web OCP case (or, for the spool law, simulates a spool physics
-case: no spool optimum exists yet, so the law is fitted to its own simulated trajectory);
+``reference_from_case`` solves a web or spool OCP case (problems/cases/spool-case.toml), or
+simulates a spool physics case (the law is then fitted to its own simulated trajectory);
 ``fit_law`` runs mode (a) and, for mode "closed-loop", mode (b) from it, then the validation;
 ``fit_record`` turns the outcome into a :class:`~workbench.store.RunRecord` of kind "fit".
 """
@@ -36,18 +36,17 @@ def _tell(progress: Progress, fraction: float, text: str) -> None:
 def reference_from_case(
     case: Mapping[str, Any], source: str = "case", timings: dict | None = None
 ) -> ReferenceTrajectory:
-    """Solve a web OCP case, or simulate a spool physics case, as the fit's reference."""
+    """Solve a web or spool OCP case, or simulate a spool physics case, as the reference."""
     from problems.spinweb.cases import case_from_dict
     from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
     from workbench.ps.mesh_solve import SolveOptions
-    from workbench.ps.solve import solve
 
     started = time.perf_counter()
     name = case.get("case", {}).get("name", "")
     if is_web_ocp(case):
         web_case = load_web_ocp(case, source)
         options = SolveOptions(**{**web_case.solver.options(), "verbose": False})
-        solution = solve(web_case.problem, options)
+        solution = web_case.solve(options)
         if solution.status != "optimal":
             raise InputError(
                 source, f"the OCP was not solved ({solution.status}: {solution.message})"

@@ -88,26 +88,37 @@ def _torque_column(frame: pd.DataFrame) -> str:
 def from_frames(
     frames: Sequence[pd.DataFrame], parameters: WebParameters, **info: Any
 ) -> ReferenceTrajectory:
-    """Join phase frames (columns t, omega, alpha, alpha_dot, torque or M) into one trajectory."""
+    """Join phase frames (columns t, the states, torque or M) into one trajectory.
+
+    Frames with L and L_dot are spool-coiled runs; their fixed spool rates, unless given in
+    ``fixed``, are estimated from the pay-out (see :func:`spool_rates`).
+    """
     joined = pd.concat([f.assign(torque=f[_torque_column(f)]) for f in frames], ignore_index=True)
-    missing = [name for name in ("t", *HUB_STATES) if name not in joined]
+    spool = "L_dot" in joined
+    model, names = ("spool-coiled", SPOOL_STATES) if spool else ("hub-coiled", HUB_STATES)
+    missing = [name for name in ("t", *names) if name not in joined]
     if missing:
         raise InputError("trajectory", f"missing column {missing[0]!r}")
-    states = {name: joined[name].to_numpy() for name in HUB_STATES}
-    return ReferenceTrajectory(
-        "hub-coiled",
-        joined["t"].to_numpy(),
-        states,
-        joined["torque"].to_numpy(),
-        parameters,
-        **info,
-    )
+    states = {name: joined[name].to_numpy() for name in names}
+    t = joined["t"].to_numpy()
+    if spool and not info.get("fixed"):
+        info["fixed"] = spool_rates(t, states["L"], states["L_dot"])
+    return ReferenceTrajectory(model, t, states, joined["torque"].to_numpy(), parameters, **info)
+
+
+def spool_rates(t: np.ndarray, length: np.ndarray, length_rate: np.ndarray) -> dict[str, float]:
+    """Pay-out rates of the spool law read off a pay-out L(t) (an assumption, stated):
+    slow_rate = the mean rate until half the travel, fast_rate = the peak rate, rate_gain 1/s."""
+    half = length[0] + 0.5 * (length[-1] - length[0])
+    index = max(int(np.argmax(length >= half)), 1)
+    slow = (length[index] - length[0]) / (t[index] - t[0])
+    return {"slow_rate": float(slow), "fast_rate": float(np.max(length_rate)), "rate_gain": 1.0}
 
 
 def from_solution(
     solution: Any, parameters: WebParameters, case_name: str = ""
 ) -> ReferenceTrajectory:
-    """An optimal web solution (phases "coil-off", "straight") as a reference trajectory."""
+    """An optimal solution (web: phases "coil-off", "straight"; spool: "deploy") as reference."""
     if not solution.phases:
         raise InputError("solution", f"has no phases ({solution.status}: {solution.message})")
     frames = [phase.dataframe() for phase in solution.phases]
@@ -121,7 +132,8 @@ def parameters_of_case(case: Mapping[str, Any]) -> WebParameters:
 
 
 def from_record(record: Any) -> ReferenceTrajectory:
-    """A stored solve RunRecord (trajectories "coil-off", "straight"; metrics "objective")."""
+    """A stored solve RunRecord (trajectories "coil-off" and "straight", or "deploy" for a spool
+    case; metrics "objective")."""
     if record.kind != "solve":
         raise InputError(
             f"run {record.run_id}", f"is a {record.kind!r} run", "give the id of a solve run"
@@ -132,7 +144,8 @@ def from_record(record: Any) -> ReferenceTrajectory:
             f"status {record.status!r}: {record.message}",
             "fit to an optimal solution",
         )
-    frames = [record.trajectories[name] for name in ("coil-off", "straight")]
+    names = ("deploy",) if "deploy" in record.trajectories else ("coil-off", "straight")
+    frames = [record.trajectories[name] for name in names]
     return from_frames(
         frames,
         parameters_of_case(record.case),

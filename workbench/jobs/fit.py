@@ -28,10 +28,9 @@ OPTIONS = {
 
 def _check_model(case: dict, law: str) -> None:
     """Fail before solving when the law cannot run on the case's model."""
-    from problems.spinweb.ocp_case import is_web_ocp
     from workbench.design.families import family
 
-    model = "hub-coiled" if is_web_ocp(case) else case.get("model", {}).get("kind", "hub-coiled")
+    model = case.get("model", {}).get("kind", "hub-coiled")
     if family(law).model != model:
         raise InputError(
             "--law",
