@@ -29,6 +29,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "solve",
     "fe",
     "shells",
+    "benchmarks",
     "demo",
     "serve",
     "runs",

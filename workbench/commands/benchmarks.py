@@ -1,7 +1,7 @@
-"""``workbench demo``: the main job end to end on the embedded defaults.
+"""``workbench benchmarks``: the benchmark optimal control problems against their references.
 
-For now (issue 2) it solves every benchmark problem of ``problems/benchmarks`` with mesh
-refinement and prints each computed optimum beside its published reference value.
+Solves every problem of ``problems/benchmarks`` with mesh refinement and prints each computed
+optimum beside its published reference value (REFERENCES §4).
 """
 
 from __future__ import annotations
@@ -61,9 +61,9 @@ def benchmark_table() -> tuple[Table, bool]:
 
 
 def register(app: typer.Typer) -> None:
-    @app.command("demo")
-    def demo_command() -> None:
-        """Run the main job end to end and print its summary table."""
+    @app.command("benchmarks")
+    def benchmarks_command() -> None:
+        """Solve the benchmark problems and compare them with their published optima."""
         console = Console(width=150)
         with console.status("solving the benchmark problems with mesh refinement ..."):
             table, all_ok = benchmark_table()

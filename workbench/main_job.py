@@ -1,0 +1,123 @@
+"""The main job (``workbench demo``, ``make demo``): from web case 1 to the control-law table.
+
+1. Solve web case 1 (``problems/cases/web-case1.toml``: two-phase LGL, hp refinement).
+2. Fit the three MK-type laws (MK-law 4.1, MK power-law 4.2, modified MK-law 4.3) to that
+   optimum, closed loop by default, and validate each on the analytical model (the fit job).
+3. Run each fitted law on the finite-element web at its default mesh (``fe-arms.toml``).
+4. Everything goes into the store (``workbench.db`` by default); the parameter table of the fits
+   is written to ``out/control_laws.csv`` and the FE validation to ``out/fe_validation.csv``.
+
+Every step is a stored run with a key, so running the job again reuses what is stored (``force``
+recomputes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+import problems
+from workbench.errors import InputError
+from workbench.jobs.launch import Launched, launch
+from workbench.store import RunRecord
+
+CASES = Path(problems.__file__).resolve().parent / "cases"
+SOLVE_CASE = CASES / "web-case1.toml"
+FE_CASE = CASES / "fe-arms.toml"
+LAWS = ("mk", "mk-power", "mk-modified")
+#: FE summary figures copied into the FE validation table.
+FE_METRICS = ("omega_min", "omega_final")
+
+
+@dataclass
+class MainJobResult:
+    """The runs of one main job and the files it wrote."""
+
+    solve: RunRecord
+    fits: list[RunRecord]
+    fe_runs: list[RunRecord] = field(default_factory=list)
+    reused: int = 0
+    files: list[Path] = field(default_factory=list)
+
+
+def fitted_law_table(fit: RunRecord) -> dict:
+    """The ``[law]`` table of a fitted law (fixed and fitted parameters), for other cases."""
+    from workbench.design.families import family
+
+    payload = fit.payload
+    law_name = family(payload["law"]).law_name
+    return {"name": law_name, **payload.get("fixed", {}), **payload["parameters"]}
+
+
+def fe_case_with_law(fit: RunRecord) -> dict:
+    """``fe-arms.toml`` with its law replaced by the fitted one."""
+    from problems.spinweb.cases import read_case_file
+
+    data = dict(read_case_file(FE_CASE))
+    data["law"] = fitted_law_table(fit)
+    data["case"] = {**data.get("case", {}), "name": f"fe-arms/{fit.payload['law']}"}
+    return data
+
+
+def _step(launched: Launched, what: str) -> RunRecord:
+    if launched.store_error:
+        raise InputError("--db", f"cannot store the {what}: {launched.store_error}")
+    return launched.record
+
+
+def run_main_job(
+    db: str | None = None,
+    out_dir: Path = Path("out"),
+    mode: str = "closed-loop",
+    fe: bool = True,
+    force: bool = False,
+    tell: Callable[[str], None] = lambda text: None,
+) -> MainJobResult:
+    """Steps 1–4 of the module docstring; ``tell`` gets one line per step."""
+    from workbench.design.table import table_from_records, write_table
+
+    tell(f"solving {SOLVE_CASE.name} (LGL, hp refinement)")
+    launched = launch("solve", SOLVE_CASE, {}, db=db, force=force)
+    solve = _step(launched, "solve run")
+    reused = int(launched.reused)
+    if solve.status != "optimal":
+        raise InputError("web-case1", f"the optimum was not found ({solve.message})")
+    fits = []
+    for law in LAWS:
+        tell(f"fitting the {law} law ({mode})")
+        options = {"law": law, "mode": mode, "solve_run_id": solve.run_id, "db": db}
+        launched = launch("fit", SOLVE_CASE, options, db=db, force=force)
+        fits.append(_step(launched, f"{law} fit"))
+        reused += int(launched.reused)
+    result = MainJobResult(solve, fits)
+    if fe:
+        for fit in fits:
+            tell(f"running the {fit.payload['law']} law on the FE web ({FE_CASE.name})")
+            launched = launch(
+                "fe", fe_case_with_law(fit), {}, db=db, force=force, source=str(FE_CASE)
+            )
+            result.fe_runs.append(_step(launched, "FE run"))
+            reused += int(launched.reused)
+    result.reused = reused
+    out_dir.mkdir(parents=True, exist_ok=True)
+    laws_file = write_table(table_from_records(fits), out_dir / "control_laws.csv", "csv")
+    result.files.append(laws_file)
+    if result.fe_runs:
+        fe_file = out_dir / "fe_validation.csv"
+        fe_table(result).to_csv(fe_file, index=False)
+        result.files.append(fe_file)
+    return result
+
+
+def fe_table(result: MainJobResult) -> pd.DataFrame:
+    """One row per fitted law: its FE run's status and figures, and the run ids."""
+    rows = []
+    for fit, run in zip(result.fits, result.fe_runs, strict=True):
+        row = {"law": fit.payload["law"], "status": run.status}
+        row.update({name: run.metrics.get(name, float("nan")) for name in FE_METRICS})
+        row.update({"fe_run_id": run.run_id, "fit_run_id": fit.run_id})
+        rows.append(row)
+    return pd.DataFrame(rows)
