@@ -151,8 +151,10 @@ def _code(expression: Any) -> str:
 def _benchmark(data: dict[str, Any]) -> str:
     lines = [f"**{data.get('name', 'problem')}**: {data.get('description', '')}"]
     for phase in data.get("phase", []):
-        lines.append(f"\n**Phase {phase.get('name', '')}**, t from {phase.get('initial_time')} "
-                     f"to {phase.get('final_time')}")  # fmt: skip
+        lines.append(
+            f"\n**Phase {phase.get('name', '')}**, t from {phase.get('initial_time')} "
+            f"to {phase.get('final_time')}"
+        )
         for state, rhs in phase.get("dynamics", {}).items():
             lines.append(f"- $\\dot{{{state}}}$ = {_code(rhs)}")
         if "lagrange" in phase:

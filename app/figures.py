@@ -95,8 +95,11 @@ def _stacked_axes(rows: Sequence[str], gap: float = 0.03) -> dict:
     for number, quantity in enumerate(rows, start=1):
         top = 1 - (number - 1) * (height + gap)
         suffix = "" if number == 1 else str(number)
-        layout[f"yaxis{suffix}"] = {"domain": [top - height, top], "title": axis_title(quantity),
-                                    "anchor": f"x{suffix}"}  # fmt: skip
+        layout[f"yaxis{suffix}"] = {
+            "domain": [top - height, top],
+            "title": axis_title(quantity),
+            "anchor": f"x{suffix}",
+        }
         layout[f"xaxis{suffix}"] = {"anchor": f"y{suffix}", "showticklabels": number == len(rows)}
         if number > 1:
             layout[f"xaxis{suffix}"]["matches"] = "x"
@@ -125,13 +128,20 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
                 if values is None:
                     continue
                 suffix = "" if row == 1 else str(row)
-                traces.append({
-                    "type": "scatter", "mode": "lines", "x": frame["t"].to_numpy(),
-                    "y": values.to_numpy(), "xaxis": f"x{suffix}", "yaxis": f"y{suffix}",
-                    "line": {"color": color, "dash": dashes[number % len(dashes)]},
-                    "name": f"{label_of(record)} · {name}",
-                    "legendgroup": f"{record.run_id}-{name}", "showlegend": not shown,
-                })  # fmt: skip
+                traces.append(
+                    {
+                        "type": "scatter",
+                        "mode": "lines",
+                        "x": frame["t"].to_numpy(),
+                        "y": values.to_numpy(),
+                        "xaxis": f"x{suffix}",
+                        "yaxis": f"y{suffix}",
+                        "line": {"color": color, "dash": dashes[number % len(dashes)]},
+                        "name": f"{label_of(record)} · {name}",
+                        "legendgroup": f"{record.run_id}-{name}",
+                        "showlegend": not shown,
+                    }
+                )
                 shown = True
         for t, text in event_times(record):
             shapes.append(
@@ -146,9 +156,20 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
                     "line": {"color": color, "dash": "dot", "width": 1},
                 }
             )
-            notes.append({"x": t, "xref": "x", "y": 1.0, "yref": "paper", "text": text,
-                          "showarrow": False, "textangle": -90, "xanchor": "right",
-                          "yanchor": "top", "font": {"size": 10, "color": color}})  # fmt: skip
+            notes.append(
+                {
+                    "x": t,
+                    "xref": "x",
+                    "y": 1.0,
+                    "yref": "paper",
+                    "text": text,
+                    "showarrow": False,
+                    "textangle": -90,
+                    "xanchor": "right",
+                    "yanchor": "top",
+                    "font": {"size": 10, "color": color},
+                }
+            )
     layout = {
         **_stacked_axes(rows),
         "shapes": shapes,

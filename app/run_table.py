@@ -11,8 +11,16 @@ from .store_access import get_store
 
 PAGE_SIZE = 25
 FIXED = ("run_id", "created", "kind", "status", "case_name", "message")
-METRICS = ("objective", "omega_min", "omega_final", "torque_peak", "switch_time", "max_defect",
-           "fit_error", "success_rate")  # fmt: skip
+METRICS = (
+    "objective",
+    "omega_min",
+    "omega_final",
+    "torque_peak",
+    "switch_time",
+    "max_defect",
+    "fit_error",
+    "success_rate",
+)
 SORTABLE = ("created", "kind", "status", "case_name", "run_id")
 FILTERABLE = {"kind": "kind", "status": "status", "case_name": "case"}
 

@@ -21,10 +21,12 @@ def _stored_options() -> list[dict[str, str]]:
     frame = get_store().query(limit=200)
     latest = frame.drop_duplicates("case_name").head(50)
     return [
-        {"label": f"stored: {row.case_name} ({row.kind} {row.run_id[:8]})",
-         "value": f"{STORED_PREFIX}{row.run_id}"}
+        {
+            "label": f"stored: {row.case_name} ({row.kind} {row.run_id[:8]})",
+            "value": f"{STORED_PREFIX}{row.run_id}",
+        }
         for row in latest.itertuples()
-    ]  # fmt: skip
+    ]
 
 
 def layout(**_query) -> html.Div:

@@ -37,7 +37,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                     html.Label("Format"),
                     dcc.RadioItems(
                         id="export-format", options=list(FORMATS), value="csv", inline=True
-                    ),  # fmt: skip
+                    ),
                     html.Button("Download", id="export-download-button", n_clicks=0),
                     html.Span(id="export-message", className="status-bad"),
                     dcc.Download(id="export-download"),

@@ -68,11 +68,21 @@ def margin_figure(axis: str, record) -> go.Figure | None:
             "arrayminus": frame["success_rate"] - frame["ci95_low"],
         }
     fig = go.Figure()
-    fig.add_scatter(x=frame[axis], y=frame["success_rate"], error_y=error, mode="lines+markers",
-                    name=label_of(record))  # fmt: skip
-    fig.update_layout(title=f"Success versus {axis} (bars: 95 % interval)",
-                      xaxis_title=MARGIN_AXES[axis], yaxis_title="success rate [-]",
-                      yaxis_range=[-0.05, 1.05], height=340, **LAYOUT)  # fmt: skip
+    fig.add_scatter(
+        x=frame[axis],
+        y=frame["success_rate"],
+        error_y=error,
+        mode="lines+markers",
+        name=label_of(record),
+    )
+    fig.update_layout(
+        title=f"Success versus {axis} (bars: 95 % interval)",
+        xaxis_title=MARGIN_AXES[axis],
+        yaxis_title="success rate [-]",
+        yaxis_range=[-0.05, 1.05],
+        height=340,
+        **LAYOUT,
+    )
     return fig
 
 
@@ -95,8 +105,11 @@ def _parameter_rows(payload: Mapping[str, Any]) -> list[dict[str, Any]]:
 def _fit_panel(record) -> html.Div:
     payload = record.payload
     validation = payload.get("validation", {}) or {}
-    metrics = [{"metric": k, "value": v} for k, v in {**validation, **record.metrics}.items()
-               if not isinstance(v, Mapping | Sequence) or isinstance(v, str)]  # fmt: skip
+    metrics = [
+        {"metric": k, "value": v}
+        for k, v in {**validation, **record.metrics}.items()
+        if not isinstance(v, Mapping | Sequence) or isinstance(v, str)
+    ]
     curves = [overlay_figure([record], ("omega", "torque", "power"))]
     return html.Div(
         [
@@ -110,7 +123,7 @@ def _fit_panel(record) -> html.Div:
                     html.Div([html.H4("Validation"), table(metrics)], className="column"),
                 ],
                 className="row",
-            ),  # fmt: skip
+            ),
             html.H4("Torque and power requirement (closed loop against the optimal solution)"),
             *[dcc.Graph(figure=figure) for figure in curves],
             html.P(_peaks(record), className="muted"),
@@ -124,8 +137,10 @@ def _peaks(record) -> str:
     for name, frame in record.trajectories.items():
         torque, power = column(frame, "torque"), column(frame, "power")
         if torque is not None and power is not None and len(frame):
-            parts.append(f"{name}: peak torque {torque.abs().max():.4g} N m, "
-                         f"peak power {power.abs().max():.4g} W")  # fmt: skip
+            parts.append(
+                f"{name}: peak torque {torque.abs().max():.4g} N m, "
+                f"peak power {power.abs().max():.4g} W"
+            )
     return "; ".join(parts)
 
 

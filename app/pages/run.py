@@ -30,8 +30,8 @@ def layout(**_query) -> html.Div:
                     html.Label("Kind of run"),
                     dcc.RadioItems(
                         id="run-kind", options=list(RUN_KINDS), value="simulate", inline=True
-                    ),  # fmt: skip
-                    html.Label('Options (JSON object, e.g. {"t_end": 60})'),
+                    ),
+                    html.Label("Options (a JSON object; see the defaults below)"),
                     dcc.Textarea(id="run-options", value="{}", style={"width": "100%"}),
                     html.Div(id="run-options-hint", className="muted"),
                     html.Div(
@@ -89,9 +89,11 @@ def parse_options(text: str) -> dict:
     try:
         options = json.loads(text or "{}")
     except json.JSONDecodeError as error:
-        raise InputError("options", f"not JSON: {error.msg}", 'write e.g. {"t_end": 60}') from None
+        raise InputError(
+            "options", f"not JSON: {error.msg}", 'write e.g. {"samples": 100}'
+        ) from None
     if not isinstance(options, dict):
-        raise InputError("options", "must be a JSON object", 'write e.g. {"t_end": 60}')
+        raise InputError("options", "must be a JSON object", 'write e.g. {"samples": 100}')
     return options
 
 
@@ -136,8 +138,10 @@ def run_case(set_progress, _clicks, kind, options_text, current):
     run_id, record = launch_job(kind, current, options, progress)
     view = VIEW_OF.get(kind, "/trajectories")
     summary = html.Div(
-        [f"{kind} {record.status}: {record.message} — ", dcc.Link(f"open run {run_id[:8]}",
-                                                                   href=f"{view}?runs={run_id}")],
+        [
+            f"{kind} {record.status}: {record.message} — ",
+            dcc.Link(f"open run {run_id[:8]}", href=f"{view}?runs={run_id}"),
+        ],
         id="run-done",
-    )  # fmt: skip
+    )
     return summary, f"{view}?{urlencode({'runs': run_id})}"

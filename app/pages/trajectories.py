@@ -43,15 +43,28 @@ dash.register_page(
 
 
 #: Metrics shown in the run summary (when a run has them).
-SUMMARY_METRICS = ("objective", "switch_time", "torque_peak", "power_peak", "omega_min",
-                   "omega_final", "max_defect", "hamiltonian_variation", "fit_error")  # fmt: skip
+SUMMARY_METRICS = (
+    "objective",
+    "switch_time",
+    "torque_peak",
+    "power_peak",
+    "omega_min",
+    "omega_final",
+    "max_defect",
+    "hamiltonian_variation",
+    "fit_error",
+)
 
 
 def _summary(records) -> list:
     rows = []
     for record in records:
-        row = {"run": str(record.run_id)[:8], "case": record.case_name, "kind": record.kind,
-               "status": record.status}  # fmt: skip
+        row = {
+            "run": str(record.run_id)[:8],
+            "case": record.case_name,
+            "kind": record.kind,
+            "status": record.status,
+        }
         row.update(
             {name: record.metrics[name] for name in SUMMARY_METRICS if name in record.metrics}
         )

@@ -21,12 +21,9 @@ def case_data(name: str) -> dict:
     return tomllib.loads((CASES / f"{name}.toml").read_text())
 
 
-def simulate_record(name: str, law: dict | None = None) -> RunRecord:
-    """The simulate job's record of a physics case (optionally with another ``[law]`` table)."""
-    data = case_data(name)
-    if law is not None:
-        data["law"] = law
-    return run_job("simulate", data, {}, source=str(CASES / f"{name}.toml"))
+def simulate_record(name: str) -> RunRecord:
+    """The simulate job's record of a shipped physics case."""
+    return run_job("simulate", case_data(name), {}, source=str(CASES / f"{name}.toml"))
 
 
 def solve_record() -> RunRecord:
@@ -47,9 +44,14 @@ SPOOL_CASE = {
 ROBUST_OPTIONS = {
     "law": "mk",
     "samples": 16,
-    "robustness": {"margin_samples": 4, "delay_grid": [0.0, 1.0, 2.0],
-                   "scale_grid": [0.5, 1.0, 2.0], "workers": 1, "step": 0.05},
-}  # fmt: skip
+    "robustness": {
+        "margin_samples": 4,
+        "delay_grid": [0.0, 1.0, 2.0],
+        "scale_grid": [0.5, 1.0, 2.0],
+        "workers": 1,
+        "step": 0.05,
+    },
+}
 
 
 def fit_record() -> RunRecord:

@@ -33,12 +33,16 @@ def _edited(label: str, path: str, text: str, is_text: bool = False) -> tuple[di
     [
         ("cases/yoyo.toml", "parameters/initial_length/value", "1000", case_from_dict),
         ("cases/web-mk.toml", "simulation/t_end", "-5", case_from_dict),
-        ("cases/web-case1.toml", "parameters/omega_min/value", "-1",
-         lambda d: load_web_ocp(d, "case")),
+        (
+            "cases/web-case1.toml",
+            "parameters/omega_min/value",
+            "-1",
+            lambda d: load_web_ocp(d, "case"),
+        ),
         ("cases/fe-yoyo.toml", "fe/mesh_width", "0", lambda d: fe_section(d["fe"])),
         ("benchmarks/hager.toml", "phase/0/nodes", "1", lambda d: load_case_data(d, "case")),
     ],
-)  # fmt: skip
+)
 def test_validation_is_the_cli_loaders_and_names_the_field(label, path, text, loader):
     original, data = _edited(label, path, text)
     error = casework.validate_case(data)

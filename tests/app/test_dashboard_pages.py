@@ -54,8 +54,11 @@ def test_page_opens_without_console_error(browser, seeded, path, title):
         )
         times.append(time.perf_counter() - start)
     assert browser.find_element("h2").text == title
-    RENDER_SECONDS[title] = {"first_visit": times[0], "second_visit": times[1],
-                             "load_average": os.getloadavg()[0]}  # fmt: skip
+    RENDER_SECONDS[title] = {
+        "first_visit": times[0],
+        "second_visit": times[1],
+        "load_average": os.getloadavg()[0],
+    }
     (ARTIFACTS / "page_render_seconds.json").write_text(json.dumps(RENDER_SECONDS, indent=1))
     screenshot(browser, f"page-{title.lower()}")
     assert browser.get_logs() == []

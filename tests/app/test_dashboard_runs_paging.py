@@ -36,8 +36,12 @@ def store(tmp_path_factory):
 
 
 def _request(start, sort, filters=None):
-    return {"startRow": start, "endRow": start + PAGE_SIZE, "sortModel": sort,
-            "filterModel": filters or {}}  # fmt: skip
+    return {
+        "startRow": start,
+        "endRow": start + PAGE_SIZE,
+        "sortModel": sort,
+        "filterModel": filters or {},
+    }
 
 
 @pytest.mark.parametrize("column,direction", [("case_name", "asc"), ("created", "desc")])
@@ -67,9 +71,15 @@ def test_block_time_with_1000_runs_is_reported(store):
         dump = store.query().to_dict("records")
     dump_seconds = (time.perf_counter() - start) / repeats
     assert len(block["rowData"]) == PAGE_SIZE and len(dump) == RUNS
-    figures = {"runs": RUNS, "block_seconds": block_seconds, "full_dump_seconds": dump_seconds,
-               "ratio": dump_seconds / block_seconds}  # fmt: skip
+    figures = {
+        "runs": RUNS,
+        "block_seconds": block_seconds,
+        "full_dump_seconds": dump_seconds,
+        "ratio": dump_seconds / block_seconds,
+    }
     ARTIFACTS.mkdir(exist_ok=True)
     (ARTIFACTS / "runs_block_timing.json").write_text(json.dumps(figures, indent=1))
-    print(f"\nruns table block of {PAGE_SIZE} rows with {RUNS} runs: {block_seconds * 1e3:.1f} ms; "
-          f"full dump {dump_seconds * 1e3:.1f} ms (x{figures['ratio']:.1f})")  # fmt: skip
+    print(
+        f"\nruns table block of {PAGE_SIZE} rows with {RUNS} runs: {block_seconds * 1e3:.1f} ms; "
+        f"full dump {dump_seconds * 1e3:.1f} ms (x{figures['ratio']:.1f})"
+    )

@@ -20,8 +20,16 @@ def _free_port() -> int:
 def test_serve_uses_the_given_store(tmp_path):
     database = tmp_path / "served.db"
     port = _free_port()
-    command = [sys.executable, "-m", "workbench", "serve", "--port", str(port),
-               "--db", f"sqlite:///{database}"]  # fmt: skip
+    command = [
+        sys.executable,
+        "-m",
+        "workbench",
+        "serve",
+        "--port",
+        str(port),
+        "--db",
+        f"sqlite:///{database}",
+    ]
     server = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
     try:
         layout, deadline = None, time.monotonic() + 90

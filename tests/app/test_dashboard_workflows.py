@@ -177,15 +177,7 @@ def test_export_downloads_the_fitted_parameters(browser, seeded, fmt):
 def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seeded):
     url, _ = seeded
     open_page(browser, "/")
-    browser.wait_for_element("#case-form fieldset", timeout=15)
-    browser.find_element("#case-choice").click()
-    search = browser.find_element("input.dash-dropdown-search")
-    search.send_keys("web-case1")
-    option = "//label[contains(@class, 'dash-dropdown-option')][normalize-space()='{}']"
-    wait_until(
-        lambda: browser.driver.find_elements(By.XPATH, option.format("cases/web-case1.toml"))
-    )
-    browser.driver.find_element(By.XPATH, option.format("cases/web-case1.toml")).click()
+    choose_case(browser, "cases/web-case1.toml")
     browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=20)
     browser.find_element("#nav-run").click()
     browser.wait_for_contains_text("#run-case", "web-case1", timeout=10)
@@ -193,8 +185,10 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
     launch, cancel = browser.find_element("#run-launch"), browser.find_element("#run-cancel")
     assert cancel.get_attribute("disabled")
     launch.click()
-    browser.wait_for_contains_text("#run-progress-text", "starting solve of web-case1", timeout=20)
-    assert launch.get_attribute("disabled") and not cancel.get_attribute("disabled")
+    # the job's first report ("starting solve ...", then the solver's mesh passes)
+    progress = wait_until(lambda: browser.find_element("#run-progress-text").text, timeout=30)
+    assert "solve" in progress or "mesh pass" in progress
+    wait_until(lambda: launch.get_attribute("disabled") and not cancel.get_attribute("disabled"))
     screenshot(browser, "workflow-running-job")
     cancel.click()
     wait_until(lambda: not launch.get_attribute("disabled"), timeout=20)
@@ -240,9 +234,12 @@ def test_laws_page_shows_the_stored_rate_interval_and_margin_curves(browser, see
     assert f"success rate {100 * robust.payload['success_rate']:.1f} %" in rate
     assert f"95 % interval {100 * low:.1f} – {100 * high:.1f} %" in rate
     plots = browser.driver.find_elements(By.CSS_SELECTOR, ".robust-panel .js-plotly-plot")
-    curves = [browser.driver.execute_script(
-        "const t = arguments[0]._fullData[0]; return [Array.from(t.x), Array.from(t.y)];", plot
-    ) for plot in plots]  # fmt: skip
+    curves = [
+        browser.driver.execute_script(
+            "const t = arguments[0]._fullData[0]; return [Array.from(t.x), Array.from(t.y)];", plot
+        )
+        for plot in plots
+    ]
     for axis, (x, y) in zip(("delay", "scale"), curves, strict=True):
         expected = sorted(robust.payload["margins"][axis], key=lambda row: row[axis])
         assert x == [row[axis] for row in expected]
