@@ -108,7 +108,9 @@ def closed_loop_residuals(
             if name == "omega":
                 below = np.maximum(0.0, floor - simulated)
                 parts.append(w_floor * below / track_scale[name])
-        reached = run.t_reached >= reference.final_time * (1 - 1e-12)
+        # a run may end early only by a successful stop (spool arms fully deployed): its final
+        # state is then held; any other early end (diverged, re-coiled) pays a fixed penalty
+        reached = run.status == "ok" or run.t_reached >= reference.final_time * (1 - 1e-12)
         ends = [
             (run.states[name][-1] - final[name]) / final_scale[name] if reached else 1e3
             for name in reference.states
