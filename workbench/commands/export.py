@@ -11,19 +11,46 @@ from workbench.errors import InputError
 from workbench.jobs.launch import DbOption
 
 
-def export_table(db: str | None, case: str | None, run_ids: list[str] | None):
-    """The table of the stored "ok" fit runs (newest per case, law and mode)."""
+def sweep_fit_runs(sweep_file: Path, store) -> list[str]:
+    """The stored runs of a fit sweep's points (``command = "fit"``), in point order."""
+    from workbench.batch.runner import sweep_runs
+    from workbench.batch.sweep import load_sweep
+
+    sweep = load_sweep(sweep_file)
+    if sweep.command != "fit":
+        raise InputError(
+            f"--sweep {sweep_file}",
+            f"a {sweep.command} sweep has no fitted laws",
+            'export a sweep with command = "fit"',
+        )
+    found = sweep_runs(sweep, store)["run_id"].dropna().tolist()
+    if not found:
+        raise InputError(
+            f"--sweep {sweep_file}", "no point is stored", "run `workbench batch` first"
+        )
+    return found
+
+
+def export_table(
+    db: str | None, case: str | None, run_ids: list[str] | None, sweep: Path | None = None
+):
+    """The table of the stored "ok" fit runs: the given run ids and a fit sweep's points, one row
+    each (oldest first), or else the newest run per case, law and mode."""
     from workbench.design.table import table_from_records
     from workbench.store import open_store
 
     store = open_store(db)
     try:
+        if sweep is not None:
+            run_ids = [*(run_ids or []), *sweep_fit_runs(sweep, store)]
         runs = store.query(kind="fit", status="ok", case=case, run_ids=run_ids or None)
         if runs.empty:
             raise InputError("store", "no finished fit runs match", "run `workbench fit` first")
         records = [store.load(run_id) for run_id in runs["run_id"]]
     finally:
         store.close()
+    if run_ids:
+        return table_from_records(reversed(records))
     newest = {}
     for record in records:  # the query is newest first
         newest.setdefault((record.case_name, record.payload["law"], record.payload["mode"]), record)
@@ -35,6 +62,9 @@ def export_command(
     out: Annotated[Path, typer.Option("--out", help="file to write")],
     case: Annotated[str | None, typer.Option("--case", help="only this case name")] = None,
     run: Annotated[list[str] | None, typer.Option("--run", help="only these fit run ids")] = None,
+    sweep: Annotated[
+        Path | None, typer.Option("--sweep", help="only the runs of this fit sweep (TOML)")
+    ] = None,
     db: DbOption = None,
 ) -> None:
     """Write the control-law parameter table (one row per case × law × mode) of stored fits."""
@@ -45,7 +75,7 @@ def export_command(
             raise InputError(
                 "--format", f"unknown format {fmt!r}", f"use one of {', '.join(FORMATS)}"
             )
-        table = export_table(db, case, run)
+        table = export_table(db, case, run, sweep)
         write_table(table, out, fmt)
     except InputError as error:
         typer.echo(f"error: {error}", err=True)

@@ -1,0 +1,90 @@
+"""``workbench export --sweep``: the table of a fit sweep's stored points."""
+
+import pytest
+from typer.testing import CliRunner
+
+from workbench.batch.sweep import load_sweep
+from workbench.cli import app
+from workbench.design.table import read_table
+from workbench.jobs.launch import launch
+
+SPOOL_CASE = """
+[case]
+name = "spool-demo"
+[model]
+kind = "spool-coiled"
+[law]
+name = "spool-hedgepeth"
+torque_max = 500.0
+release_time = 60.0
+ramp_time = 5.0
+slow_rate = 0.3
+fast_rate = 1.5
+[simulation]
+t_end = 400.0
+"""
+
+SWEEP = """
+command = "fit"
+case = "spool.toml"
+[options]
+law = "spool"
+mode = "curve"
+[[axis]]
+parameter = "law.torque_max"
+values = [400.0, 600.0]
+"""
+
+
+def test_export_of_a_fit_sweep_has_one_row_per_stored_point(tmp_path):
+    (tmp_path / "spool.toml").write_text(SPOOL_CASE)
+    (tmp_path / "fits.toml").write_text(SWEEP)
+    db = f"sqlite:///{tmp_path / 'store.db'}"
+    sweep = load_sweep(tmp_path / "fits.toml")
+    for point in sweep.points:  # stored as `workbench batch` would (same run keys)
+        launch("fit", point.case, sweep.options, db=db)
+    launch("fit", tmp_path / "spool.toml", {"law": "spool", "mode": "curve"}, db=db)  # not in it
+    out = tmp_path / "laws.csv"
+    result = CliRunner().invoke(
+        app,
+        [
+            "export",
+            "--format",
+            "csv",
+            "--out",
+            str(out),
+            "--sweep",
+            str(tmp_path / "fits.toml"),
+            "--db",
+            db,
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    table = read_table(out)
+    # Each point's simulated reference used its own M̂: the curve fit recovers it.
+    assert sorted(table["torque_max"]) == pytest.approx([400.0, 600.0], rel=1e-3)
+
+
+def test_export_of_a_sweep_that_is_not_a_fit_sweep_is_one_line(tmp_path):
+    (tmp_path / "spool.toml").write_text(SPOOL_CASE)
+    (tmp_path / "sims.toml").write_text(
+        SWEEP.replace('command = "fit"', 'command = "simulate"').replace(
+            '[options]\nlaw = "spool"\nmode = "curve"\n', ""
+        )
+    )
+    result = CliRunner().invoke(
+        app,
+        [
+            "export",
+            "--format",
+            "csv",
+            "--out",
+            str(tmp_path / "x.csv"),
+            "--sweep",
+            str(tmp_path / "sims.toml"),
+            "--db",
+            f"sqlite:///{tmp_path / 's.db'}",
+        ],
+    )
+    assert result.exit_code == 2
+    assert "has no fitted laws" in result.output
