@@ -46,6 +46,9 @@ class SolverOptions:
     max_iterations: int = 3000
     verbose: bool = False
     warm_start: bool = False
+    #: The start point is a neighbouring optimum (a refinement pass) but without multipliers:
+    #: interior-point solvers start with a small barrier and push the point little off its bounds.
+    near_optimal_start: bool = False
     extra: dict[str, Any] = field(default_factory=dict)
 
 

@@ -58,7 +58,10 @@ def solve_on_mesh(
     reason = backend.unavailable_reason()
     nlp = tr.nlp(values0)
     solver_options = SolverOptions(
-        tol=options.nlp_tol, max_iterations=options.max_iterations, verbose=options.verbose
+        tol=options.nlp_tol,
+        max_iterations=options.max_iterations,
+        verbose=options.verbose,
+        near_optimal_start=previous is not None and previous.success,
     )
     result = (
         backend.unavailable_result(nlp, reason) if reason else backend.solve(nlp, solver_options)
