@@ -107,6 +107,20 @@ def _stacked_axes(rows: Sequence[str], gap: float = 0.03) -> dict:
     return layout
 
 
+#: Most points sent to the browser per trace (an even stride through the samples, last kept):
+#: enough for a readable curve, and it keeps page renders short with long simulations.
+MAX_POINTS_PER_TRACE = 2000
+
+
+def thinned(values: np.ndarray) -> np.ndarray:
+    """Every k-th sample (and the last) so that at most MAX_POINTS_PER_TRACE remain."""
+    if len(values) <= MAX_POINTS_PER_TRACE:
+        return values
+    stride = -(-len(values) // MAX_POINTS_PER_TRACE)
+    picked = values[::stride]
+    return picked if (len(values) - 1) % stride == 0 else np.append(picked, values[-1:])
+
+
 def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -> go.Figure:
     """The chosen quantities against time, one row each, every run and history overlaid;
     dotted vertical lines mark each run's phase switch and events."""
@@ -132,8 +146,8 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
                     {
                         "type": "scatter",
                         "mode": "lines",
-                        "x": frame["t"].to_numpy(),
-                        "y": values.to_numpy(),
+                        "x": thinned(frame["t"].to_numpy()),
+                        "y": thinned(values.to_numpy()),
                         "xaxis": f"x{suffix}",
                         "yaxis": f"y{suffix}",
                         "line": {"color": color, "dash": dashes[number % len(dashes)]},
