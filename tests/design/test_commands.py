@@ -7,22 +7,6 @@ from typer.testing import CliRunner
 
 from workbench.cli import app
 
-SPOOL_CASE = """
-[case]
-name = "spool-demo"
-[model]
-kind = "spool-coiled"
-[law]
-name = "spool-hedgepeth"
-torque_max = 500.0
-release_time = 60.0
-ramp_time = 5.0
-slow_rate = 0.3
-fast_rate = 1.5
-[simulation]
-t_end = 400.0
-"""
-
 MK_CASE = """
 [case]
 name = "mk-demo"
@@ -41,11 +25,9 @@ def runner():
     return CliRunner()
 
 
-def test_fit_prints_the_spool_law_fitted_to_its_simulated_run(runner, tmp_path):
-    case = tmp_path / "spool.toml"
-    case.write_text(SPOOL_CASE)
+def test_fit_prints_the_spool_law_fitted_to_its_simulated_run(runner, spool_case):
     result = runner.invoke(
-        app, ["fit", str(case), "--law", "spool", "--mode", "curve", "--json", "--no-store"]
+        app, ["fit", str(spool_case), "--law", "spool", "--mode", "curve", "--json", "--no-store"]
     )
     assert result.exit_code == 0, result.output
     summary = json.loads(result.stdout.strip().splitlines()[-1])

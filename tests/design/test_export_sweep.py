@@ -8,22 +8,6 @@ from workbench.cli import app
 from workbench.design.table import read_table
 from workbench.jobs.launch import launch
 
-SPOOL_CASE = """
-[case]
-name = "spool-demo"
-[model]
-kind = "spool-coiled"
-[law]
-name = "spool-hedgepeth"
-torque_max = 500.0
-release_time = 60.0
-ramp_time = 5.0
-slow_rate = 0.3
-fast_rate = 1.5
-[simulation]
-t_end = 400.0
-"""
-
 SWEEP = """
 command = "fit"
 case = "spool.toml"
@@ -36,55 +20,36 @@ values = [400.0, 600.0]
 """
 
 
-def test_export_of_a_fit_sweep_has_one_row_per_stored_point(tmp_path):
-    (tmp_path / "spool.toml").write_text(SPOOL_CASE)
-    (tmp_path / "fits.toml").write_text(SWEEP)
+def export_sweep(sweep_file, out, db):
+    return CliRunner().invoke(
+        app,
+        ["export", "--format", "csv", "--out", str(out), "--sweep", str(sweep_file), "--db", db],
+    )
+
+
+def test_export_of_a_fit_sweep_has_one_row_per_stored_point(tmp_path, spool_case):
+    sweep_file = tmp_path / "fits.toml"
+    sweep_file.write_text(SWEEP)
     db = f"sqlite:///{tmp_path / 'store.db'}"
-    sweep = load_sweep(tmp_path / "fits.toml")
+    sweep = load_sweep(sweep_file)
     for point in sweep.points:  # stored as `workbench batch` would (same run keys)
         launch("fit", point.case, sweep.options, db=db)
-    launch("fit", tmp_path / "spool.toml", {"law": "spool", "mode": "curve"}, db=db)  # not in it
+    launch("fit", spool_case, {"law": "spool", "mode": "curve"}, db=db)  # not in the sweep
     out = tmp_path / "laws.csv"
-    result = CliRunner().invoke(
-        app,
-        [
-            "export",
-            "--format",
-            "csv",
-            "--out",
-            str(out),
-            "--sweep",
-            str(tmp_path / "fits.toml"),
-            "--db",
-            db,
-        ],
-    )
+    result = export_sweep(sweep_file, out, db)
     assert result.exit_code == 0, result.output
     table = read_table(out)
     # Each point's simulated reference used its own M̂: the curve fit recovers it.
     assert sorted(table["torque_max"]) == pytest.approx([400.0, 600.0], rel=1e-3)
 
 
-def test_export_of_a_sweep_that_is_not_a_fit_sweep_is_one_line(tmp_path):
-    (tmp_path / "spool.toml").write_text(SPOOL_CASE)
-    (tmp_path / "sims.toml").write_text(
+def test_export_of_a_sweep_that_is_not_a_fit_sweep_is_one_line(tmp_path, spool_case):
+    sweep_file = tmp_path / "sims.toml"
+    sweep_file.write_text(
         SWEEP.replace('command = "fit"', 'command = "simulate"').replace(
             '[options]\nlaw = "spool"\nmode = "curve"\n', ""
         )
     )
-    result = CliRunner().invoke(
-        app,
-        [
-            "export",
-            "--format",
-            "csv",
-            "--out",
-            str(tmp_path / "x.csv"),
-            "--sweep",
-            str(tmp_path / "sims.toml"),
-            "--db",
-            f"sqlite:///{tmp_path / 's.db'}",
-        ],
-    )
+    result = export_sweep(sweep_file, tmp_path / "x.csv", f"sqlite:///{tmp_path / 's.db'}")
     assert result.exit_code == 2
     assert "has no fitted laws" in result.output
