@@ -48,7 +48,7 @@ def fe_command(
     """Run the FE web of CASE.toml; exit 0 when finished, 1 if it diverged, 2 on bad input.
 
     ``--frames`` and ``--compare`` need the in-memory results, so they always recompute."""
-    from workbench.jobs.fe import fe_case_data
+    from workbench.fe.case import fe_case_data
 
     err = Console(stderr=True)
     try:

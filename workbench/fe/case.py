@@ -93,10 +93,11 @@ def fe_section(table: Mapping[str, Any]) -> FESection:
         ) from None
 
 
-def load_fe_case(
+def fe_case_data(
     path: str | Path, law_name: str | None = None, settings: Mapping[str, Any] | None = None
-) -> FECase:
-    """Load an FE case file with ``--law`` and ``--set`` overrides applied."""
+) -> dict:
+    """An FE case file as a dict with ``--law`` and ``--set`` applied (``fe.*`` keys edit
+    ``[fe]``, the others the physics tables)."""
     data = dict(read_case_file(path))
     fe_table = dict(data.pop("fe", {}))
     physics_settings = {}
@@ -105,5 +106,17 @@ def load_fe_case(
             fe_table[key.removeprefix("fe.")] = value
         else:
             physics_settings[key] = value
-    physics = case_from_dict(apply_overrides(data, law_name, physics_settings), Path(path).parent)
-    return FECase(name=physics.name, physics=physics, fe=fe_section(fe_table))
+    return {**apply_overrides(data, law_name, physics_settings), "fe": fe_table}
+
+
+def fe_case_from_dict(data: Mapping[str, Any], base: Path) -> FECase:
+    """The FE case of a case dict; relative paths in it resolve against ``base``."""
+    physics = case_from_dict({k: v for k, v in data.items() if k != "fe"}, base)
+    return FECase(name=physics.name, physics=physics, fe=fe_section(data.get("fe", {})))
+
+
+def load_fe_case(
+    path: str | Path, law_name: str | None = None, settings: Mapping[str, Any] | None = None
+) -> FECase:
+    """Load an FE case file with ``--law`` and ``--set`` overrides applied."""
+    return fe_case_from_dict(fe_case_data(path, law_name, settings), Path(path).parent)

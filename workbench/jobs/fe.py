@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from typing import Any
 
-from problems.spinweb.cases import apply_overrides, case_from_dict, read_case_file
-from workbench.fe.case import FECase, fe_section
+from workbench.fe.case import FECase, fe_case_from_dict
 from workbench.store import RunRecord
 from workbench.store.keys import json_safe
 
@@ -17,29 +15,14 @@ from .common import case_folder, checked_options, scalar_metrics
 OPTIONS = {"compare": False}
 
 
-def fe_case_data(path: str | Path, law_name: str | None = None, settings=None) -> dict:
-    """An FE case file as a dict with ``--law`` and ``--set`` applied (``fe.*`` keys edit
-    ``[fe]``, the others the physics tables), as :func:`workbench.fe.case.load_fe_case` reads it."""
-    data = dict(read_case_file(path))
-    fe_table = dict(data.pop("fe", {}))
-    physics_settings = {}
-    for key, value in (settings or {}).items():
-        if key.startswith("fe."):
-            fe_table[key.removeprefix("fe.")] = value
-        else:
-            physics_settings[key] = value
-    return {**apply_overrides(data, law_name, physics_settings), "fe": fe_table}
-
-
 def normalise(case: dict, source: str) -> dict:
     physics = simulate.normalise({k: v for k, v in case.items() if k != "fe"}, source)
     return {**physics, "fe": case.get("fe", {})} if "fe" in case else physics
 
 
 def load(case: dict, source: str) -> FECase:
-    """The FE case from its dict (``load_fe_case`` reads the same tables from a file)."""
-    physics = case_from_dict({k: v for k, v in case.items() if k != "fe"}, case_folder(source))
-    return FECase(name=physics.name, physics=physics, fe=fe_section(case.get("fe", {})))
+    """The FE case from its dict (paths relative to the case file's folder)."""
+    return fe_case_from_dict(case, case_folder(source))
 
 
 def execute(
