@@ -178,15 +178,8 @@ def refine(
         history.append(_record(index, solution, max(max_error, max_violation)))
         if progress is not None:
             progress(history[-1])
-        within = max_error <= options.mesh_tol
-        if max_violation > options.mesh_tol:
-            meshes = {
-                name: refine_mesh(
-                    solution.phase(name), errors[name], options, violations=violations[name]
-                )
-                for name in meshes
-            }
-        elif (
+        within = max_error <= options.mesh_tol and max_violation <= options.mesh_tol
+        if (
             within
             and objective_settled(history, options.objective_tol)
             and verified(problem, solution, options)
@@ -196,10 +189,17 @@ def refine(
                 f"{solution.message}; mesh converged to {max_error:.2e} in {index + 1} passes",
             )
             break
-        else:
-            next_mesh = confirmation_mesh if within else refine_mesh
+        if within:
             meshes = {
-                name: next_mesh(solution.phase(name), errors[name], options) for name in meshes
+                name: confirmation_mesh(solution.phase(name), errors[name], options)
+                for name in meshes
+            }
+        else:
+            meshes = {
+                name: refine_mesh(
+                    solution.phase(name), errors[name], options, violations=violations[name]
+                )
+                for name in meshes
             }
         segments = sum(m.segments for m in meshes.values())
         nodes = sum(m.total_nodes for m in meshes.values())
