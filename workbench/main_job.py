@@ -21,7 +21,7 @@ import pandas as pd
 
 import problems
 from workbench.errors import InputError
-from workbench.jobs.launch import Launched, launch
+from workbench.jobs.launch import launch
 from workbench.store import RunRecord
 
 CASES = Path(problems.__file__).resolve().parent / "cases"
@@ -62,12 +62,6 @@ def fe_case_with_law(fit: RunRecord) -> dict:
     return data
 
 
-def _step(launched: Launched, what: str) -> RunRecord:
-    if launched.store_error:
-        raise InputError("--db", f"cannot store the {what}: {launched.store_error}")
-    return launched.record
-
-
 def run_main_job(
     db: str | None = None,
     out_dir: Path = Path("out"),
@@ -79,28 +73,42 @@ def run_main_job(
     """Steps 1–4 of the module docstring; ``tell`` gets one line per step."""
     from workbench.design.table import table_from_records, write_table
 
-    tell(f"solving {SOLVE_CASE.name} (LGL, hp refinement)")
-    launched = launch("solve", SOLVE_CASE, {}, db=db, force=force)
-    solve = _step(launched, "solve run")
-    reused = int(launched.reused)
+    reused = 0
+
+    def step(text: str, kind: str, case, options: dict, **extra) -> RunRecord:
+        """Tell, launch (or reuse) one stored run, and count the reuses."""
+        nonlocal reused
+        tell(text)
+        launched = launch(kind, case, options, db=db, force=force, **extra)
+        if launched.store_error:
+            raise InputError("--db", f"cannot store the {kind} run: {launched.store_error}")
+        reused += int(launched.reused)
+        return launched.record
+
+    solve = step(f"solving {SOLVE_CASE.name} (LGL, hp refinement)", "solve", SOLVE_CASE, {})
     if solve.status != "optimal":
         raise InputError("web-case1", f"the optimum was not found ({solve.message})")
-    fits = []
-    for law in LAWS:
-        tell(f"fitting the {law} law ({mode})")
-        options = {"law": law, "mode": mode, "solve_run_id": solve.run_id, "db": db}
-        launched = launch("fit", SOLVE_CASE, options, db=db, force=force)
-        fits.append(_step(launched, f"{law} fit"))
-        reused += int(launched.reused)
+    fits = [
+        step(
+            f"fitting the {law} law ({mode})",
+            "fit",
+            SOLVE_CASE,
+            {"law": law, "mode": mode, "solve_run_id": solve.run_id, "db": db},
+        )
+        for law in LAWS
+    ]
     result = MainJobResult(solve, fits)
     if fe:
-        for fit in fits:
-            tell(f"running the {fit.payload['law']} law on the FE web ({FE_CASE.name})")
-            launched = launch(
-                "fe", fe_case_with_law(fit), {}, db=db, force=force, source=str(FE_CASE)
+        result.fe_runs = [
+            step(
+                f"running the {fit.payload['law']} law on the FE web ({FE_CASE.name})",
+                "fe",
+                fe_case_with_law(fit),
+                {},
+                source=str(FE_CASE),
             )
-            result.fe_runs.append(_step(launched, "FE run"))
-            reused += int(launched.reused)
+            for fit in fits
+        ]
     result.reused = reused
     out_dir.mkdir(parents=True, exist_ok=True)
     laws_file = write_table(table_from_records(fits), out_dir / "control_laws.csv", "csv")

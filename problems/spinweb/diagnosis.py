@@ -32,8 +32,9 @@ from .models import hub_coiled_initial_state
 from .ocp import COIL_OFF, STRAIGHT, OCPSection, apply_simulation_guess, guess_simulation, web_ocp
 from .parameters import WebParameters
 
-#: Final conditions made elastic: name, target (from the parameters) and the scale of a miss.
-FINAL_CONDITIONS = (("omega", "omega_f", 1.0), ("alpha", None, 1.0), ("alpha_dot", None, 1.0))
+#: Final conditions made elastic: state name and its target (a parameter name, or None for 0);
+#: a miss is weighed in the state's own units (rad/s, rad).
+FINAL_CONDITIONS = (("omega", "omega_f"), ("alpha", None), ("alpha_dot", None))
 #: Weight of the ℓ1 penalty (large enough that IPOPT's barrier leaves no slack on a feasible case).
 PENALTY = 1e4
 #: A slack above this counts as a violated constraint (rad/s, rad).
@@ -115,13 +116,13 @@ def elastic_problem(params: WebParameters, ocp: OCPSection) -> Problem:
         phase.add_path(Symbol("omega") + Symbol("shortfall"), omega_min, math.inf, "omega_min")
         phase.set_lagrange(PENALTY * Symbol("shortfall") / (params.final_time * omega_min))
     straight = problem.phase(STRAIGHT)
-    for name, target, scale in FINAL_CONDITIONS:
+    for name, target in FINAL_CONDITIONS:
         straight.states[name].final = None
         plus = problem.add_parameter(f"{name}_above", 0.0, math.inf, guess=0.0)
         minus = problem.add_parameter(f"{name}_below", 0.0, math.inf, guess=0.0)
         value = getattr(params, target) if target else 0.0
         problem.add_boundary(final(name, STRAIGHT) - value - plus + minus, label=f"final {name}")
-        cost = cost + PENALTY * (plus + minus) / scale
+        cost = cost + PENALTY * (plus + minus)
     problem.minimize(cost)
     return problem.validate()
 
@@ -140,7 +141,7 @@ def elastic_solve(params: WebParameters, ocp: OCPSection) -> ElasticReport:
         float(np.max(solution.phase(name).controls[1])) for name in (COIL_OFF, STRAIGHT)
     )
     violations = {"omega >= omega_min": max(shortfall, 0.0)}
-    for name, _, _ in FINAL_CONDITIONS:
+    for name, _ in FINAL_CONDITIONS:
         above = solution.parameters[f"{name}_above"]
         below = solution.parameters[f"{name}_below"]
         violations[f"final {name}"] = max(float(above + below), 0.0)
