@@ -18,6 +18,7 @@ from dataclasses import replace
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.solution import MeshIteration, Solution
 from workbench.ps.solve import solve
+from workbench.sim.result import SimulationResult
 
 from .diagnosis import diagnose, momentum_budget
 from .ocp import apply_simulation_guess, guess_simulation, web_ocp
@@ -72,9 +73,10 @@ def continuation_solve(
 ) -> Solution:
     """ω_min continuation (step 3): fixed-mesh steps, then refinement of the target."""
     target = case.parameters.omega_min
+    simulation = guess_simulation(case.parameters, case.ocp)  # the guess law ignores ω_min
     previous = None
     for fraction in CONTINUATION_FRACTIONS[:-1]:
-        step = _problem_with_omega_min(case, fraction * target)
+        step = _problem_with_omega_min(case, fraction * target, simulation)
         step_solution = solve_on_mesh(step, replace(options, refine=False), previous=previous)
         if not step_solution.success:
             return step_solution
@@ -82,9 +84,9 @@ def continuation_solve(
     return solve(case.problem, options, previous=previous, progress=progress)
 
 
-def _problem_with_omega_min(case: WebOCPCase, omega_min: float):
-    """The case's problem for another ω_min, with its own simulated first guess."""
+def _problem_with_omega_min(case: WebOCPCase, omega_min: float, simulation: SimulationResult):
+    """The case's problem for another ω_min, first guess from the case's guess simulation."""
     parameters = case.parameters.model_copy(update={"omega_min": float(omega_min)})
     problem = web_ocp(parameters, case.ocp, case.problem.name)
-    apply_simulation_guess(problem, guess_simulation(parameters, case.ocp))
+    apply_simulation_guess(problem, simulation)
     return problem
