@@ -4,7 +4,9 @@ Each pass estimates every segment's error with
 :func:`~workbench.ps.error_estimate.segment_errors`.
 A segment over tolerance whose polynomials look non-smooth (the last two Legendre coefficients
 of some state or control carry more than ``SMOOTHNESS`` of its coefficient mass: a kink, a jump,
-an active constraint switching on; judged from degree ``SMOOTHNESS_MIN_DEGREE`` up) is halved.
+an active constraint switching on; judged from degree ``SMOOTHNESS_MIN_DEGREE`` up) is halved,
+and so is one whose error p-refinement in the previous pass did not cut by ``STALL_RATIO`` (a
+kink the coefficient tail missed: raising the degree there only moves the error around).
 A smooth one of degree N gets P = ⌈log(e/tol) / log N⌉ more degrees if that stays within
 ``max_degree``; otherwise it is split into max(⌈(N + P)/6⌉, 2) equal segments of degree 6.
 A segment whose polynomial leaves a state bound between the nodes by more than the tolerance
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from itertools import pairwise
 
 import numpy as np
 from numpy.polynomial import legendre
@@ -41,6 +44,10 @@ SMOOTHNESS_MIN_DEGREE = 5
 #: (Liu, Hager & Rao use N_min = 3; on the long, oscillating straight phase of the web that
 #: degree stalled refinement at 2e-4 while segments multiplied).
 SPLIT_DEGREE = 6
+#: A segment p-refined in the previous pass whose error fell by less than this factor is halved.
+#: On web case 1 a torque kink at t = 2.9 s sat in one segment raised from degree 8 to 14 over
+#: five passes with its error going 4.6e-5, 1.7e-5, 2.1e-5, 2.8e-7, 6.9e-6, 1.0e-5.
+STALL_RATIO = 0.1
 #: Variation (relative to the variable's size over the phase) below which a polynomial is flat.
 VARIATION_FLOOR = 1e-6
 
@@ -70,9 +77,11 @@ def refine_mesh(
     options: SolveOptions,
     tol: float | None = None,
     violations: tuple[np.ndarray, np.ndarray] | None = None,
+    stalled: frozenset[int] = frozenset(),
 ) -> Mesh:
-    """The next mesh of one phase given its segment errors (tolerance ``options.mesh_tol``)
-    and its bound excursions (:func:`~workbench.ps.bound_check.phase_violations`)."""
+    """The next mesh of one phase given its segment errors (tolerance ``options.mesh_tol``),
+    its bound excursions (:func:`~workbench.ps.bound_check.phase_violations`) and the segments
+    whose p-refinement stalled (:func:`stalled_segments`)."""
     mesh = phase.mesh
     tol = options.mesh_tol if tol is None else tol
     fractions, degrees = [mesh.fractions[0]], []
@@ -88,7 +97,9 @@ def refine_mesh(
             fractions.append(b)
             degrees.append(degree)
             continue
-        if degree >= SMOOTHNESS_MIN_DEGREE and segment_tail(phase, k) > SMOOTHNESS:
+        if k in stalled or (
+            degree >= SMOOTHNESS_MIN_DEGREE and segment_tail(phase, k) > SMOOTHNESS
+        ):
             fractions.extend([0.5 * (a + b), b])
             degrees.extend([degree, degree])
             continue
@@ -103,6 +114,30 @@ def refine_mesh(
         degrees.extend([max(SPLIT_DEGREE, options.min_degree)] * pieces)
     fractions[-1] = 1.0
     return Mesh(tuple(float(f) for f in fractions), tuple(degrees))
+
+
+def stalled_segments(
+    mesh: Mesh, errors: np.ndarray, previous: tuple[Mesh, np.ndarray] | None
+) -> frozenset[int]:
+    """Segments of ``mesh`` that the previous pass (its mesh and errors) had at a lower degree
+    over the same interval, and whose error fell by less than ``STALL_RATIO`` since."""
+    if previous is None:
+        return frozenset()
+    old_mesh, old_errors = previous
+    before = {
+        interval: (degree, error)
+        for interval, degree, error in zip(
+            pairwise(old_mesh.fractions), old_mesh.degrees, old_errors, strict=True
+        )
+    }
+    stalled = set()
+    for k, (interval, degree) in enumerate(
+        zip(pairwise(mesh.fractions), mesh.degrees, strict=True)
+    ):
+        old = before.get(interval)
+        if old is not None and old[0] < degree and errors[k] > STALL_RATIO * old[1]:
+            stalled.add(k)
+    return frozenset(stalled)
 
 
 def confirmation_mesh(phase: PhaseSolution, errors: np.ndarray, options: SolveOptions) -> Mesh:
@@ -156,6 +191,7 @@ def refine(
     """
     meshes = {phase.name: phase.mesh for phase in problem.phases}
     history: list[MeshIteration] = []
+    last_errors: dict[str, tuple[Mesh, np.ndarray]] = {}
     totals = {"iterations": 0, "setup": 0.0, "solve": 0.0}
     solution = previous
     status, message = (
@@ -197,10 +233,17 @@ def refine(
         else:
             meshes = {
                 name: refine_mesh(
-                    solution.phase(name), errors[name], options, violations=violations[name]
+                    solution.phase(name),
+                    errors[name],
+                    options,
+                    violations=violations[name],
+                    stalled=stalled_segments(
+                        solution.phase(name).mesh, errors[name], last_errors.get(name)
+                    ),
                 )
                 for name in meshes
             }
+        last_errors = {name: (solution.phase(name).mesh, errors[name]) for name in errors}
         segments = sum(m.segments for m in meshes.values())
         nodes = sum(m.total_nodes for m in meshes.values())
         if segments > options.max_segments or nodes > options.max_nodes:
