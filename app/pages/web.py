@@ -1,9 +1,11 @@
 """Web: the FE deployment of a stored FE run as a plotly animation (play, pause, time slider)
 with ω(t) and M(t) of the stored run beside it.
 
-The store keeps an FE run's histories, not its node snapshots, so the animation replays the
-run's case through the FE job (deterministic: same case, same web) in a background callback with
-progress, and keeps the figure in the disk cache under the run id.
+The fe job stores the deployment (node snapshots thinned to the animation's frames,
+``workbench.jobs.fe.stored_deployment``), so the page only reads them.  FE runs stored before
+that have histories only: for those the animation replays the run's case through the FE job
+(deterministic: same case, same web) in a background callback with progress, and keeps the
+figure in the disk cache under the run id.
 """
 
 from __future__ import annotations
@@ -13,9 +15,9 @@ import plotly.graph_objects as go
 from dash import Input, Output, callback, dcc, html, no_update
 
 from workbench.errors import InputError
-from workbench.fe.animation import animation_figure
 
 from ..cache import get_cache
+from ..deployment import deployment_animation, stored_animation
 from ..figures import LAYOUT, label_of, overlay_figure
 from ..layout import run_options, split_ids
 from ..records import load_record, recent_runs
@@ -62,14 +64,6 @@ def _empty(title: str) -> go.Figure:
     return fig
 
 
-#: The animation's pause button (plotly: animate to no frame, immediately).
-PAUSE = {
-    "label": "pause",
-    "method": "animate",
-    "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}],
-}
-
-
 def _key(run_id: str) -> str:
     return f"web-animation:{run_id}"
 
@@ -80,11 +74,7 @@ def replayed_animation(record, progress) -> go.Figure:
 
     progress(0.0, f"replaying FE run {str(record.run_id)[:8]} for its snapshots")
     _, objects = execute(record.case, record.case_name, {"compare": False}, progress)
-    figure = animation_figure(objects["model"], objects["result"])
-    buttons = [*figure.layout.updatemenus[0].buttons, PAUSE]
-    figure.update_layout(
-        height=620, updatemenus=[{"type": "buttons", "buttons": buttons}], **LAYOUT
-    )
+    figure = deployment_animation(objects["model"], objects["result"])
     get_cache()[_key(record.run_id)] = figure.to_dict()
     return figure
 
@@ -112,9 +102,18 @@ def show_histories(run_id):
     Input("web-run", "value"),
 )
 def show_animation(run_id):
-    """The cached animation at once; otherwise ask the background job to replay the run."""
+    """The stored (or cached) animation at once; otherwise ask the background job to replay."""
     if not run_id:
         return _empty("Choose an FE run"), no_update
+    try:
+        record = load_record(run_id)
+    except InputError as error:
+        return _empty(f"No animation: {error}"), no_update
+    if record.kind != "fe":
+        return _empty(f"No animation: run {run_id[:8]} is a {record.kind} run"), no_update
+    stored = stored_animation(record)
+    if stored is not None:
+        return stored, no_update
     cached = get_cache().get(_key(run_id))
     if cached is not None:
         return go.Figure(cached), no_update

@@ -1,9 +1,19 @@
-"""The fe job: the finite-element web of an FE case (a physics case plus an ``[fe]`` table)."""
+"""The fe job: the finite-element web of an FE case (a physics case plus an ``[fe]`` table).
+
+Besides the histories the record keeps the deployment itself, thinned to ``DEPLOYMENT_FRAMES``
+node snapshots (trajectories "deployment": frame_time, node, x, y, z; "web_bars": node_a,
+node_b; payload "deployment": hub radius and tip nodes), so the dashboard animates a stored run
+without replaying it; :func:`stored_deployment` reads them back.
+"""
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
+import pandas as pd
 
 from workbench.fe.case import FECase, fe_case_from_dict
 from workbench.store import RunRecord
@@ -13,6 +23,69 @@ from . import simulate
 from .common import case_folder, checked_options, scalar_metrics
 
 OPTIONS = {"compare": False}
+#: Node snapshots stored per FE run (evenly spaced over the run, first and last kept): the
+#: animation's frame count (workbench.fe.animation.animation_figure, max_frames).
+DEPLOYMENT_FRAMES = 60
+
+
+@dataclass(frozen=True)
+class StoredWeb:
+    """The parts of an :class:`~workbench.fe.model.FEModel` the animation draws."""
+
+    bars: np.ndarray  # (b, 2) node indices
+    tip_nodes: np.ndarray
+    hub_radius: float
+
+
+@dataclass(frozen=True)
+class StoredSnapshots:
+    """The parts of an :class:`~workbench.fe.simulate.FEResult` the animation draws."""
+
+    snapshots: np.ndarray  # (frames, n_nodes, 3) float32
+    snapshot_times: np.ndarray
+
+
+def deployment_frames(model, result) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
+    """The run's snapshots thinned to ``DEPLOYMENT_FRAMES`` as (trajectories, payload entry)."""
+    count = len(result.snapshots)
+    picks = np.unique(np.linspace(0, count - 1, min(count, DEPLOYMENT_FRAMES)).astype(int))
+    positions = np.asarray(result.snapshots[picks], dtype=np.float32)
+    frames, nodes = positions.shape[:2]
+    deployment = pd.DataFrame(
+        {
+            "frame_time": np.repeat(np.asarray(result.snapshot_times)[picks], nodes),
+            "node": np.tile(np.arange(nodes, dtype=np.int32), frames),
+            "x": positions[..., 0].ravel(),
+            "y": positions[..., 1].ravel(),
+            "z": positions[..., 2].ravel(),
+        }
+    )
+    bars = np.asarray(model.bars, dtype=np.int32)
+    web_bars = pd.DataFrame({"node_a": bars[:, 0], "node_b": bars[:, 1]})
+    entry = {
+        "hub_radius": float(model.hub_radius),
+        "tip_nodes": [int(node) for node in model.tip_nodes],
+        "frames": int(frames),
+        "nodes": int(nodes),
+    }
+    return {"deployment": deployment, "web_bars": web_bars}, entry
+
+
+def stored_deployment(record: RunRecord) -> tuple[StoredWeb, StoredSnapshots] | None:
+    """The web and snapshots stored with an FE run; None for runs stored without them."""
+    entry = record.payload.get("deployment")
+    frame, bars = record.trajectories.get("deployment"), record.trajectories.get("web_bars")
+    if not entry or frame is None or bars is None:
+        return None
+    frames, nodes = int(entry["frames"]), int(entry["nodes"])
+    positions = frame[["x", "y", "z"]].to_numpy(dtype=np.float32).reshape(frames, nodes, 3)
+    times = frame["frame_time"].to_numpy()[::nodes]
+    web = StoredWeb(
+        bars=bars[["node_a", "node_b"]].to_numpy(dtype=np.int64),
+        tip_nodes=np.asarray(entry["tip_nodes"], dtype=np.int64),
+        hub_radius=float(entry["hub_radius"]),
+    )
+    return web, StoredSnapshots(snapshots=positions, snapshot_times=times)
 
 
 def normalise(case: dict, source: str) -> dict:
@@ -31,7 +104,8 @@ def execute(
     """Run the FE web; with ``compare`` also the analytical model and the difference figures.
 
     Metrics: the FE summary figures (and omega_difference, tip_radius_difference); trajectories:
-    "history" (the FE histories) and, with ``compare``, "analytical".
+    "history" (the FE histories), the deployment (:func:`deployment_frames`) and, with
+    ``compare``, "analytical".
     """
     from workbench.fe.run import run_case
 
@@ -47,7 +121,8 @@ def execute(
     result = run_case(loaded, progress=show_progress)
     timings = {"fe": time.perf_counter() - start}
     summary = dict(result.summary)
-    trajectories = {"history": result.to_dataframe()}
+    frames, deployment = deployment_frames(model, result)
+    trajectories = {"history": result.to_dataframe(), **frames}
     objects: dict[str, Any] = {"case": loaded, "model": model, "result": result}
     if settings["compare"]:
         from workbench.fe.compare import compare
@@ -71,7 +146,12 @@ def execute(
         status=result.status,
         message=result.message,
         metrics=scalar_metrics(summary),
-        payload={"summary": summary, "dt": result.dt, "steps": result.steps},
+        payload={
+            "summary": summary,
+            "dt": result.dt,
+            "steps": result.steps,
+            "deployment": deployment,
+        },
         trajectories=trajectories,
         timings=timings,
     )
