@@ -69,3 +69,36 @@ def fe_record() -> RunRecord:
     data = case_data("fe-yoyo")
     data["fe"].update(mesh_width=10.0, t_end=2.0, snapshots=8)
     return run_job("fe", data, {}, source=str(CASES / "fe-yoyo.toml"))
+
+
+def filler_record(index: int) -> RunRecord:
+    """A small stored run (no trajectories) that fills the store to the size the issue asks."""
+    kind = ("simulate", "solve", "fe")[index % 3]
+    return RunRecord(
+        kind=kind,
+        case_name=f"filler-{index % 10}",
+        case={"case": {"name": f"filler-{index % 10}"}},
+        options={"index": index},
+        status=("ok", "diverged")[index % 2],
+        message=f"filler run {index}",
+        metrics={"omega_min": 0.001 * index},
+    )
+
+
+def seed_store(url: str, filler_runs: int = 1000) -> dict[str, str]:
+    """Fill the store at ``url`` with ``filler_runs`` small runs and the real runs above;
+    {name: run id} of the real ones."""
+    from workbench.store import open_store
+
+    store = open_store(url)
+    store.save_many([filler_record(index) for index in range(filler_runs)])
+    ids = {
+        "yoyo": store.save(simulate_record("yoyo")),
+        "web-mk": store.save(simulate_record("web-mk")),
+        "fe": store.save(fe_record()),
+        "solve": store.save(solve_record()),
+    }
+    ids["fit"] = store.save(fit_record())
+    ids["robust"] = store.save(robust_record())
+    store.close()
+    return ids

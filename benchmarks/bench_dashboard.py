@@ -1,0 +1,112 @@
+"""Dashboard page render times with 1,000 stored runs (issue 8: every page under 1 s).
+
+Seeds two temporary SQLite stores with the real runs of the browser tests (simulations, a solve,
+an FE run, a fit, a robustness study): the *baseline* store holds only those, the *full* store
+also 1,000 filler runs.  One app serves both (``create_app`` re-targets its store); each repeat
+opens a fresh headless Chromium (empty cache) per store and visits every page twice, in the top
+bar's order, exactly as ``tests/app/test_dashboard_pages.py`` does: the first visit loads the
+page's scripts, the second comes from the browser cache.  Printed: the median seconds from
+navigation to the page's content, the ratio full / baseline (1.0: the 1,000 runs cost nothing)
+and the 1-minute load average during each store's visits.
+
+    .venv/bin/python benchmarks/bench_dashboard.py [--repeats 3] [--runs 1000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import statistics
+import sys
+import tempfile
+import threading
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import track
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "app"))
+
+import dashboard_seed  # noqa: E402  (shared with the browser tests)
+import page_timing  # noqa: E402
+
+from app.layout import PAGES  # noqa: E402
+from app.main import create_app  # noqa: E402
+
+PORT = 8071
+
+
+def serve(app) -> None:
+    """The app's Flask server on localhost in a daemon thread (as dash.testing does)."""
+    from werkzeug.serving import make_server
+
+    logging.getLogger("werkzeug").setLevel(logging.ERROR)
+    server = make_server("127.0.0.1", PORT, app.server, threaded=True)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+
+
+def visit_pages(ids: dict) -> dict[str, list[float]]:
+    """[first, second] visit seconds of each page in a fresh browser."""
+    from selenium import webdriver
+
+    driver = webdriver.Chrome(options=page_timing.chrome_options(headless=True))
+    try:
+        seconds = {}
+        for path, title in PAGES:
+            url = f"http://127.0.0.1:{PORT}{path}{page_timing.page_query(path, ids)}"
+            seconds[title] = [page_timing.render_seconds(driver, url, path) for _ in range(2)]
+        return seconds
+    finally:
+        driver.quit()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--runs", type=int, default=1000, help="filler runs in the full store")
+    args = parser.parse_args()
+    os.environ.setdefault("SE_OFFLINE", "true")
+    if not page_timing.have_chromium():
+        raise SystemExit("error: chromium and chromium-driver are needed")
+    err = Console(stderr=True)
+    folder = Path(tempfile.mkdtemp(prefix="bench-dashboard-"))
+    stores = {}
+    for name, filler in (("baseline", 0), ("full", args.runs)):
+        url = f"sqlite:///{folder / f'{name}.db'}"
+        err.print(f"seeding the {name} store ({filler} filler runs + the real runs)")
+        stores[name] = (url, dashboard_seed.seed_store(url, filler))
+    app = create_app(stores["full"][0], cache_dir=folder / "cache")
+    serve(app)
+    samples = {name: [] for name in stores}
+    loads = {name: [] for name in stores}
+    for _ in track(range(args.repeats), description="visiting pages", console=err):
+        for name, (url, ids) in stores.items():
+            create_app(url)
+            samples[name].append(visit_pages(ids))
+            loads[name].append(os.getloadavg()[0])
+
+    def median(name: str, title: str, visit: int) -> float:
+        return statistics.median(sample[title][visit] for sample in samples[name])
+
+    print(f"Dashboard render seconds, median of {args.repeats} fresh browsers; full store: "
+          f"{args.runs} filler runs + the real runs; baseline: the real runs only")  # fmt: skip
+    print(f"{'page':14s} {'first':>7s} {'revisit':>8s} {'base 1st':>9s} {'base rev':>9s} "
+          f"{'ratio 1st':>9s} {'ratio rev':>9s}")  # fmt: skip
+    worst = 0.0
+    for _, title in PAGES:
+        full = [median("full", title, visit) for visit in (0, 1)]
+        base = [median("baseline", title, visit) for visit in (0, 1)]
+        worst = max(worst, *full)
+        print(f"{title:14s} {full[0]:7.3f} {full[1]:8.3f} {base[0]:9.3f} {base[1]:9.3f} "
+              f"{full[0] / base[0]:9.2f} {full[1] / base[1]:9.2f}")  # fmt: skip
+    print(f"slowest page with {args.runs} runs: {worst:.3f} s (target: under 1 s)")
+    for name in stores:
+        print(
+            f"load average (1 min) during the {name} visits: "
+            + ", ".join(f"{value:.2f}" for value in loads[name])
+        )
+
+
+if __name__ == "__main__":
+    main()
