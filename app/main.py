@@ -20,6 +20,23 @@ PAGE_MODULES = ("cases", "run", "runs", "trajectories", "laws", "web", "export")
 _APP: dict[str, Dash] = {}
 
 
+#: Seconds a browser may reuse an unfingerprinted script (dcc's async chunks, plotly.min.js)
+#: without asking the server again; Dash itself only gives them an ETag, which costs a round
+#: trip per chunk on every page load.
+CHUNK_MAX_AGE = 600
+
+
+def _cache_script_chunks(response):
+    """Let the browser keep Dash's async script chunks for ``CHUNK_MAX_AGE`` seconds."""
+    from flask import request
+
+    if request.path.startswith("/_dash-component-suites/") and response.status_code in (200, 304):
+        if not response.cache_control.max_age:
+            response.cache_control.public = True
+            response.cache_control.max_age = CHUNK_MAX_AGE
+    return response
+
+
 def create_app(db_url: str | None = None, cache_dir: str | Path | None = None) -> Dash:
     """The dashboard on the store at ``db_url`` (None: ``$WORKBENCH_DB`` or the default file).
 
@@ -42,5 +59,6 @@ def create_app(db_url: str | None = None, cache_dir: str | Path | None = None) -
     for name in PAGE_MODULES:
         importlib.import_module(f"app.pages.{name}")
     app.layout = frame
+    app.server.after_request(_cache_script_chunks)
     _APP["app"] = app
     return app

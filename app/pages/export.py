@@ -44,7 +44,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                 ],
                 className="panel",
             ),
-            html.Div(id="export-preview", className="panel"),
+            html.Div(preview_content(chosen), id="export-preview", className="panel"),
         ]
     )
 
@@ -64,8 +64,8 @@ def table_file(frame, fmt: str) -> bytes:
         return path.read_bytes()
 
 
-@callback(Output("export-preview", "children"), Input("export-runs", "value"))
-def preview(run_ids):
+def preview_content(run_ids):
+    """The law table of the chosen runs (rendered with the page, and again on a new choice)."""
     if not run_ids:
         return html.P("Choose fit runs above.", className="muted")
     try:
@@ -77,6 +77,13 @@ def preview(run_ids):
     ]
     rows = frame[[*PREVIEW[:4], *parameters, *PREVIEW[4:]]].to_dict("records")
     return table(rows, "export-table")
+
+
+@callback(
+    Output("export-preview", "children"), Input("export-runs", "value"), prevent_initial_call=True
+)
+def preview(run_ids):
+    return preview_content(run_ids)
 
 
 @callback(

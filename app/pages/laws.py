@@ -38,7 +38,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                 ],
                 className="panel",
             ),
-            html.Div(id="laws-content"),
+            html.Div(laws_content(chosen), id="laws-content"),
         ]
     )
 
@@ -169,8 +169,8 @@ def _robust_panel(record) -> html.Div:
     )
 
 
-@callback(Output("laws-content", "children"), Input("laws-runs", "value"))
-def show_laws(run_ids):
+def laws_content(run_ids):
+    """A panel per chosen run (rendered with the page, and again when the choice changes)."""
     try:
         records = load_records(run_ids or [])
     except InputError as error:
@@ -184,3 +184,10 @@ def show_laws(run_ids):
         else:
             panels.append(html.P(f"{label_of(record)} is a {record.kind} run, not a law"))
     return panels or html.P("Choose fit or robustness runs above.", className="muted")
+
+
+@callback(
+    Output("laws-content", "children"), Input("laws-runs", "value"), prevent_initial_call=True
+)
+def show_laws(run_ids):
+    return laws_content(run_ids)

@@ -15,6 +15,7 @@ from ..records import load_records, recent_runs
 
 def layout(runs: str | None = None, **_query) -> html.Div:
     chosen = split_ids(runs)
+    summary, figure, solves = trajectories_content(chosen)
     return html.Div(
         [
             html.H2("Trajectories"),
@@ -30,9 +31,9 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                 ],
                 className="panel",
             ),
-            html.Div(id="trajectory-summary", className="panel"),
-            dcc.Graph(id="trajectory-figure", config={"displaylogo": False}),
-            html.Div(id="trajectory-solve"),
+            html.Div(summary, id="trajectory-summary", className="panel"),
+            dcc.Graph(id="trajectory-figure", figure=figure, config={"displaylogo": False}),
+            html.Div(solves, id="trajectory-solve"),
         ]
     )
 
@@ -83,16 +84,23 @@ def _solve_details(record) -> list:
     return [html.Div(parts, className="panel")]
 
 
-@callback(
-    Output("trajectory-summary", "children"),
-    Output("trajectory-figure", "figure"),
-    Output("trajectory-solve", "children"),
-    Input("trajectory-runs", "value"),
-)
-def show_runs(run_ids):
+def trajectories_content(run_ids):
+    """(summary, overlay figure, solve details) of the chosen runs (rendered with the page, and
+    again when the choice changes)."""
     try:
         records = load_records(run_ids or [])
     except InputError as error:
         return html.Span(str(error), className="status-bad"), overlay_figure([]), []
     solves = [part for r in records if r.kind == "solve" for part in _solve_details(r)]
     return _summary(records), overlay_figure(records), solves
+
+
+@callback(
+    Output("trajectory-summary", "children"),
+    Output("trajectory-figure", "figure"),
+    Output("trajectory-solve", "children"),
+    Input("trajectory-runs", "value"),
+    prevent_initial_call=True,
+)
+def show_runs(run_ids):
+    return trajectories_content(run_ids)

@@ -26,6 +26,10 @@ from ..store_access import fresh_store
 
 def layout(runs: str | None = None, **_query) -> html.Div:
     chosen = split_ids(runs)[:1]
+    run_id = chosen[0] if chosen else None
+    omega, message, animation, replay = web_content(run_id)
+    # a run stored without its deployment: the store below starts the replay once rendered
+    pending = [dcc.Store(id="web-pending", data=replay)] if replay else []
     return html.Div(
         [
             html.H2("Web"),
@@ -35,19 +39,20 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                     dcc.Dropdown(
                         id="web-run",
                         options=run_options(recent_runs(chosen, ("fe",))),
-                        value=chosen[0] if chosen else None,
+                        value=run_id,
                     ),
-                    html.Div(id="web-message", className="muted"),
+                    html.Div(message, id="web-message", className="muted"),
                     html.Progress(id="web-progress", value="0", max="100"),
                     html.Div(id="web-progress-text", className="muted"),
                     dcc.Store(id="web-replay"),
+                    *pending,
                 ],
                 className="panel",
             ),
             html.Div(
                 [
-                    dcc.Graph(id="web-animation", className="column"),
-                    dcc.Graph(id="web-omega", className="column"),
+                    dcc.Graph(id="web-animation", figure=animation, className="column"),
+                    dcc.Graph(id="web-omega", figure=omega, className="column"),
                 ],
                 className="row",
             ),
@@ -79,45 +84,50 @@ def replayed_animation(record, progress) -> go.Figure:
     return figure
 
 
+def web_content(run_id: str | None) -> tuple[go.Figure, str, go.Figure, str | None]:
+    """(ω and M figure, message, animation, run id to replay or None) of an FE run: the stored
+    (or cached) animation at once; a run stored without frames asks for a replay."""
+    if not run_id:
+        return _empty("Choose an FE run"), "", _empty("Choose an FE run"), None
+    try:
+        record = load_record(run_id)
+    except InputError as error:
+        return _empty("ω(t)"), str(error), _empty(f"No animation: {error}"), None
+    omega = overlay_figure([record], ("omega", "torque"))
+    omega.update_layout(height=620, title="ω(t) and M(t) (FE; analytical model when compared)")
+    message = f"{label_of(record)}: {record.status} ({record.message})"
+    if record.kind != "fe":
+        return omega, message, _empty(f"No animation: a {record.kind} run"), None
+    stored = stored_animation(record)
+    if stored is not None:
+        return omega, message, stored, None
+    cached = get_cache().get(_key(run_id))
+    if cached is not None:
+        return omega, message, go.Figure(cached), None
+    return omega, message, _empty("Replaying the FE run for its animation…"), run_id
+
+
 @callback(
     Output("web-omega", "figure"),
     Output("web-message", "children"),
-    Input("web-run", "value"),
-)
-def show_histories(run_id):
-    if not run_id:
-        return _empty("Choose an FE run"), ""
-    try:
-        record = load_record(run_id)
-    except InputError as error:
-        return _empty("ω(t)"), str(error)
-    omega = overlay_figure([record], ("omega", "torque"))
-    omega.update_layout(height=620, title="ω(t) and M(t) (FE; analytical model when compared)")
-    return omega, f"{label_of(record)}: {record.status} ({record.message})"
-
-
-@callback(
     Output("web-animation", "figure"),
     Output("web-replay", "data"),
     Input("web-run", "value"),
+    prevent_initial_call=True,
 )
-def show_animation(run_id):
-    """The stored (or cached) animation at once; otherwise ask the background job to replay."""
-    if not run_id:
-        return _empty("Choose an FE run"), no_update
-    try:
-        record = load_record(run_id)
-    except InputError as error:
-        return _empty(f"No animation: {error}"), no_update
-    if record.kind != "fe":
-        return _empty(f"No animation: run {run_id[:8]} is a {record.kind} run"), no_update
-    stored = stored_animation(record)
-    if stored is not None:
-        return stored, no_update
-    cached = get_cache().get(_key(run_id))
-    if cached is not None:
-        return go.Figure(cached), no_update
-    return _empty("Replaying the FE run for its animation…"), run_id
+def show_run(run_id):
+    omega, message, animation, replay = web_content(run_id)
+    return omega, message, animation, replay or no_update
+
+
+@callback(
+    Output("web-replay", "data", allow_duplicate=True),
+    Input("web-pending", "data"),
+    prevent_initial_call="initial_duplicate",
+)
+def start_pending_replay(run_id):
+    """Start the replay of the run the page was opened on (stored without its deployment)."""
+    return run_id or no_update
 
 
 @callback(
