@@ -17,9 +17,9 @@ _CACHE_SIZE = 32
 def recent_runs(chosen: Sequence[str] = (), kinds: Sequence[str] | None = None) -> pd.DataFrame:
     """The chosen runs plus the newest ``PICKER_LIMIT`` runs (of ``kinds``), for a dropdown."""
     store = get_store()
-    frames = [store.query(run_ids=list(chosen))] if chosen else []
+    frames = [store.query(run_ids=list(chosen), metrics=False)] if chosen else []
     for kind in kinds or [None]:
-        frames.append(store.query(kind=kind, limit=PICKER_LIMIT))
+        frames.append(store.query(kind=kind, limit=PICKER_LIMIT, metrics=False))
     frame = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
     return frame.drop_duplicates("run_id")
 

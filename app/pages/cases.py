@@ -18,7 +18,7 @@ STORED_PREFIX = "stored:"
 
 def _stored_options() -> list[dict[str, str]]:
     """The latest stored run of each case name (at most 50 names)."""
-    frame = get_store().query(limit=200)
+    frame = get_store().query(limit=200, metrics=False)
     latest = frame.drop_duplicates("case_name").head(50)
     return [
         {
@@ -65,7 +65,7 @@ def layout(**_query) -> html.Div:
                         className="column",
                     ),
                     html.Div(
-                        [html.H3("Problem"), dcc.Markdown(id="case-equations", mathjax=True)],
+                        [html.H3("Problem"), html.Div(id="case-equations")],
                         className="column panel",
                     ),
                 ],
@@ -127,7 +127,6 @@ def _current(label: str, data: dict, error: InputError | None) -> dict:
 @callback(
     Output("case-form", "children"),
     Output("case-status", "children"),
-    Output("case-equations", "children"),
     Output("current-case", "data"),
     Input("case-choice", "value"),
     Input("case-upload", "contents"),
@@ -147,16 +146,25 @@ def load_case(label, contents, filename, current):
         else:
             data = casework.read_catalogue_case(label)
     except InputError as error:
-        return no_update, html.Div(f"✘ {error}", className="status-bad"), no_update, no_update
+        return no_update, html.Div(f"✘ {error}", className="status-bad"), no_update
     error = casework.validate_case(data)
-    current = _current(label, data, error)
-    return _form(data), _status(data, error, True), case_equations(data), current
+    return _form(data), _status(data, error, True), _current(label, data, error)
+
+
+@callback(
+    Output("case-equations", "children"),
+    Input("current-case", "data"),
+    prevent_initial_call=True,  # load_case sets the current case when the page renders
+)
+def show_equations(current):
+    """The current case's problem as equations, typeset once the form is up (MathJax: the
+    Markdown component, whose scripts are large, is only created here)."""
+    return dcc.Markdown(case_equations(current["data"]), mathjax=True) if current else ""
 
 
 @callback(
     Output({"type": "case-message", "path": ALL}, "children"),
     Output("case-status", "children", allow_duplicate=True),
-    Output("case-equations", "children", allow_duplicate=True),
     Output("current-case", "data", allow_duplicate=True),
     Input({"type": "case-field", "path": ALL, "text": ALL}, "value"),
     State("current-case", "data"),
@@ -165,7 +173,7 @@ def load_case(label, contents, filename, current):
 def edit_case(values, current):
     """Apply the form to the current case and validate it with the CLI's loader."""
     if not current or not ctx.triggered_id:
-        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update, no_update
+        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update
     ids = [item["id"] for item in ctx.inputs_list[0]]
     edits = {
         key["path"]: (value, bool(key["text"])) for key, value in zip(ids, values, strict=True)
@@ -173,10 +181,10 @@ def edit_case(values, current):
     base = current["data"]
     data = casework.apply_edits(base, edits)
     if data == base:  # the form was (re)rendered, nothing edited: load_case already validated
-        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update, no_update
+        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update
     error = casework.validate_case(data)
     fields = casework.editable_fields(base)
     target = casework.field_for_error(error, fields) if error else None
     messages = [str(error) if item["id"]["path"] == target else "" for item in ctx.outputs_list[0]]
     status = _status(data, error, target is None)
-    return messages, status, case_equations(data), _current(current["label"], data, error)
+    return messages, status, _current(current["label"], data, error)

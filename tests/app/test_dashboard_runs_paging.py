@@ -83,3 +83,12 @@ def test_block_time_with_1000_runs_is_reported(store):
         f"\nruns table block of {PAGE_SIZE} rows with {RUNS} runs: {block_seconds * 1e3:.1f} ms; "
         f"full dump {dump_seconds * 1e3:.1f} ms (x{figures['ratio']:.1f})"
     )
+
+
+def test_run_columns_without_metrics_are_those_of_the_full_query(store):
+    """The pickers' query (metrics=False) gives the same runs and run columns, no metrics."""
+    full = store.query(kind="fit", limit=40, offset=5)
+    runs_only = store.query(kind="fit", limit=40, offset=5, metrics=False)
+    assert "omega_min" in full and "omega_min" not in runs_only
+    assert list(runs_only.columns) == list(full.columns[: len(runs_only.columns)])
+    assert runs_only.equals(full[runs_only.columns])

@@ -200,8 +200,10 @@ class Store:
         offset: int = 0,
         order_by: str = "created",
         descending: bool = True,
+        metrics: bool = True,
     ) -> pd.DataFrame:
-        """One row per run (``QUERY_COLUMNS``) plus one column per metric of the returned runs."""
+        """One row per run (``QUERY_COLUMNS``) plus one column per metric of the returned runs
+        (``metrics=False``: the run columns only, one indexed query, for pickers and lists)."""
         if order_by not in ORDER_COLUMNS:
             raise InputError(
                 "order_by", f"unknown column {order_by!r}", f"use {list(ORDER_COLUMNS)}"
@@ -218,7 +220,7 @@ class Store:
         statement = statement.offset(offset).limit(limit)
         with self._reading() as connection:
             runs = connection.execute(statement).all()
-            ids = [row.run_id for row in runs]
+            ids = [row.run_id for row in runs] if metrics else []
             metrics = []
             for start in range(0, len(ids), 500):
                 metrics += connection.execute(
