@@ -1,7 +1,7 @@
 """Peer benchmark (issue 4): web case 1 by our pipeline, dymos and pyomo.dae, in one run.
 
-Ours: ``workbench.ps.solve.solve`` with hp refinement from the first mesh of
-:data:`web_case1.OUR_SECTION` (the full pipeline: guess simulation, every mesh pass).  Its final
+Ours: ``workbench.ps.solve.solve`` with hp refinement from the first mesh and with the solver
+settings of ``web-case1.toml`` (the full pipeline: guess simulation, every mesh pass).  Its final
 objective is the reference.  Each peer then climbs a ladder of fixed meshes until its objective
 is within ``--accuracy`` (1e-5) relative of ours; the first mesh that gets there is the one it
 needed, and its wall time (guess, model build, discretisation, solve; imports excluded) is

@@ -1,42 +1,31 @@
 """Web case 1 as every tool of the peer benchmark sees it (issue 4, "Peers").
 
-All tools start from the same :class:`~workbench.ocp.model.Problem` built by
-:func:`problems.spinweb.ocp.web_ocp`: the peers read its bounds, fixed end values and time bounds
-from it, evaluate its dynamics through ``phase.rhs(env, m)`` (the physics regime functions
-``coiled_clockwise_rhs`` and ``straight_rhs``) with their own math namespace, and its Lagrange
-integrand M² through ``phase.lagrange.evaluate``.  The first guess is the same forward simulation
-under the modified MK-law, with the switch time from the simulated event.
+All tools start from the same :class:`~workbench.ocp.model.Problem`, read from
+``problems/cases/web-case1.toml`` (:func:`problems.spinweb.ocp_case.load_web_ocp`): the peers read
+its bounds, fixed end values and time bounds from it, evaluate its dynamics through
+``phase.rhs(env, m)`` (the physics regime functions ``coiled_clockwise_rhs`` and
+``straight_rhs``) with their own math namespace, and its Lagrange integrand M² through
+``phase.lagrange.evaluate``.  The first guess is the same forward simulation under the modified
+MK-law, with the switch time from the simulated event.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from problems.spinweb.ocp import (
-    COIL_OFF,
-    STATES,
-    STRAIGHT,
-    OCPSection,
-    PhaseMesh,
-    apply_simulation_guess,
-    guess_simulation,
-    web_ocp,
-)
-from problems.spinweb.parameters import WebParameters
+from problems.spinweb.ocp import COIL_OFF, STATES, STRAIGHT
+from problems.spinweb.ocp_case import WebOCPCase, load_web_ocp
+from workbench.ocp.casefile import read_toml
 from workbench.ocp.model import Phase, Problem
 from workbench.ps.mesh_solve import SolveOptions
 
-PARAMS = WebParameters()
-#: Our first mesh: a coarser one can land in the other local optimum (J ≈ 5.57e7, an oscillating
-#: straight phase).
-OUR_SECTION = OCPSection(
-    straight_mesh=PhaseMesh(segments=96, nodes=6),
-    coil_off_mesh=PhaseMesh(segments=16, nodes=6, grading=1.25),
-)
+#: The case file: its parameters, our first mesh and guess, and our solver settings.
+CASE_FILE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "web-case1.toml"
 #: Grading of the coil-off elements of the peers (the same 1.25 as ours): short elements first.
 COIL_OFF_GRADING = 1.25
 #: Reference torque [N m] the peers scale M and the cost by (they report J in N² m² s).
@@ -64,21 +53,19 @@ class RunResult:
 
 
 def our_options() -> SolveOptions:
-    """Our refinement settings: to 1e-6 mesh tolerance within 6000 nodes / 1500 segments."""
-    return SolveOptions(
-        max_iterations=1000,
-        mesh_tol=1e-6,
-        max_nodes=6000,
-        max_segments=1500,
-        max_mesh_iterations=10,
-    )
+    """Our refinement settings: the case file's (mesh_tol and objective_tol 1e-6)."""
+    return SolveOptions(**case1().solver.options())
+
+
+def case1() -> WebOCPCase:
+    """Web case 1 as the workbench reads it (problem with the simulated first guess applied)."""
+    return load_web_ocp(read_toml(CASE_FILE), str(CASE_FILE))
 
 
 def case1_problem() -> tuple[Problem, float]:
     """The web case-1 problem with the simulated first guess applied; returns the switch guess."""
-    problem = web_ocp(PARAMS, OUR_SECTION, "web-case1")
-    switch = apply_simulation_guess(problem, guess_simulation(PARAMS, OUR_SECTION))
-    return problem, switch
+    case = case1()
+    return case.problem, case.guess_switch_time
 
 
 def phases(problem: Problem) -> tuple[Phase, Phase]:
