@@ -43,6 +43,17 @@ def test_torque_minimises_the_hamiltonian_pointwise(case1):
     assert resting.sum() > 10 and np.all(coil.switching[0][resting] > 0)
 
 
+def test_hamiltonian_is_constant_and_continuous_at_the_free_switch(case1):
+    """Autonomous problem, fixed t_f: H = L + λᵀf is one constant along both phases (and the
+    free switch time makes it continuous there), up to the accuracy of the costate estimates;
+    judged against the size of the terms H sums (about 7e7 here, against H ≈ −4.5e4)."""
+    _, solution = case1
+    assert solution.hamiltonian_variation() < 1e-4
+    coil, straight = solution.phase(COIL_OFF), solution.phase(STRAIGHT)
+    scale = max(coil.hamiltonian_terms.max(), straight.hamiltonian_terms.max())
+    assert abs(coil.hamiltonian[-1] - straight.hamiltonian[0]) < 1e-5 * scale
+
+
 def test_optimal_torque_replayed_by_the_event_simulator_meets_the_final_conditions(case1):
     """The dense optimal M(t) as an open-loop law in the physics simulator (second method)."""
     case, solution = case1

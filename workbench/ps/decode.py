@@ -4,7 +4,8 @@ Costates follow from the defect multipliers ν (IPOPT's Lagrangian f + νᵀg). 
 [X_i − X_0 − duration · Σ_j B_ij f_j] / s, B the phase's integral operator (ψ_k S_ij / duration);
 stationarity with respect to the control at node j matches the continuous condition
 L_u + λᵀ f_u = 0 for λ_j = −(Bᵀν)_j / (s W_j), W_j the node's quadrature weight (the covector
-mapping of the integral LGL form).  H = L + λᵀ f at each node, and the switching function
+mapping of the integral LGL form).  H = L + λᵀ f at each node (with |L| + Σ|λ_i f_i|, the size
+of what it sums, to judge its spread against), and the switching function
 ∂H/∂u = L_u + λᵀ f_u (zero where a control is inside its bounds, ≥ 0 at a lower bound and ≤ 0 at
 an upper bound for a minimum).
 """
@@ -40,7 +41,9 @@ def decode_phase(
     )
     if lam_g is not None and phase.states:
         solution.costates = _costates(tr, layout, lam_g)
-        solution.hamiltonian, solution.switching = _hamiltonian(tr, layout, solution, values)
+        solution.hamiltonian, solution.hamiltonian_terms, solution.switching = _hamiltonian(
+            tr, layout, solution, values
+        )
     return solution
 
 
@@ -54,12 +57,14 @@ def _costates(tr: Transcription, layout: PhaseLayout, lam_g: np.ndarray) -> np.n
 
 def _hamiltonian(
     tr: Transcription, layout: PhaseLayout, solution: PhaseSolution, values: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """H and ∂H/∂u at the nodes."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """H, the size of its terms |L| + Σ|λ_i f_i|, and ∂H/∂u at the nodes."""
     functions = PhaseFunctions(tr.problem, layout.phase)
     params = np.array([values[i] for i in tr.parameter_index.values()])
     args = (solution.states, solution.controls, params, solution.node_time)
     f = functions.along(functions.dynamics, *args)
     lagrange = functions.along(functions.lagrange, *args).ravel()
     switching = functions.along(functions.control_gradient, *args, solution.costates)
-    return lagrange + np.sum(solution.costates * f, axis=0), switching
+    products = solution.costates * f
+    hamiltonian = lagrange + np.sum(products, axis=0)
+    return hamiltonian, np.abs(lagrange) + np.sum(np.abs(products), axis=0), switching

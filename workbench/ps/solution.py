@@ -31,6 +31,8 @@ class PhaseSolution:
     hamiltonian: np.ndarray | None = None
     #: ∂H/∂u at the nodes (n_controls, n_nodes): the switching function of each control.
     switching: np.ndarray | None = None
+    #: |L| + Σ_i |λ_i f_i| at the nodes: the size of the terms H sums.
+    hamiltonian_terms: np.ndarray | None = None
 
     @property
     def node_time(self) -> np.ndarray:
@@ -130,13 +132,17 @@ class Solution:
         raise KeyError(name)
 
     def hamiltonian_variation(self) -> float:
-        """Largest relative spread of H along a phase (0 for an exactly constant Hamiltonian)."""
+        """Largest spread of H = L + λᵀf along a phase, relative to the largest of the terms it
+        sums there (0 for an exactly constant Hamiltonian).  Relative to the terms rather than
+        to H itself, because H may be a small difference of large terms or cross zero."""
         spreads = [0.0]
         for phase in self.phases:
-            h = phase.hamiltonian
-            if h is not None and np.any(np.isfinite(h)):
-                h = h[np.isfinite(h)]
-                spreads.append(float(np.ptp(h) / max(np.max(np.abs(h)), 1e-300)))
+            h, terms = phase.hamiltonian, phase.hamiltonian_terms
+            if h is not None and terms is not None:
+                finite = np.isfinite(h) & np.isfinite(terms)
+                if np.any(finite):
+                    scale = max(float(np.max(terms[finite])), 1e-300)
+                    spreads.append(float(np.ptp(h[finite]) / scale))
         return max(spreads)
 
     def convergence_table(self) -> pd.DataFrame:
