@@ -3,11 +3,14 @@
 Seeds two temporary SQLite stores with the real runs of the browser tests (simulations, a solve,
 an FE run, a fit, a robustness study): the *baseline* store holds only those, the *full* store
 also 1,000 filler runs.  One app serves both (``create_app`` re-targets its store); each repeat
-opens a fresh headless Chromium (empty cache) per store and visits every page twice, in the top
-bar's order, exactly as ``tests/app/test_dashboard_pages.py`` does: the first visit loads the
-page's scripts, the second comes from the browser cache.  Printed: the median seconds from
-navigation to the page's content, the ratio full / baseline (1.0: the 1,000 runs cost nothing)
-and the 1-minute load average during each store's visits.
+opens a fresh headless Chromium per store and times every page as
+``tests/app/test_dashboard_pages.py`` does (``page_timing.page_seconds``), each way from an empty
+browser cache: *navigate*, the app loaded once and the pages visited by in-app navigation (top-bar
+link, or a dcc.Link's history push for a page opened on runs), as users move between pages; and
+*reload*, a full page load per visit.  Each way visits every page twice: the first visit loads the
+page's scripts, the revisit has them.  Printed: the median seconds from navigation to the page's
+drawn content per page, way and visit for both stores, the ratio full / baseline (1.0: the 1,000
+runs cost nothing) and the 1-minute load average during each store's visits.
 
     .venv/bin/python benchmarks/bench_dashboard.py [--repeats 3] [--runs 1000]
 """
@@ -35,6 +38,8 @@ from app.layout import PAGES  # noqa: E402
 from app.main import create_app  # noqa: E402
 
 PORT = 8071
+#: The two ways a page is opened (page_timing.page_seconds).
+WAYS = ("navigate", "reload")
 
 
 def serve(app) -> None:
@@ -46,17 +51,13 @@ def serve(app) -> None:
     threading.Thread(target=server.serve_forever, daemon=True).start()
 
 
-def visit_pages(ids: dict) -> dict[str, list[float]]:
-    """[first, second] visit seconds of each page in a fresh browser."""
+def visit_pages(ids: dict) -> dict[str, dict[str, list[float]]]:
+    """{title: {way: [first, revisit]}} of every page in a fresh browser."""
     from selenium import webdriver
 
     driver = webdriver.Chrome(options=page_timing.chrome_options(headless=True))
     try:
-        seconds = {}
-        for path, title in PAGES:
-            url = f"http://127.0.0.1:{PORT}{path}{page_timing.page_query(path, ids)}"
-            seconds[title] = [page_timing.render_seconds(driver, url, path) for _ in range(2)]
-        return seconds
+        return page_timing.page_seconds(driver, f"http://127.0.0.1:{PORT}", PAGES, ids)
     finally:
         driver.quit()
 
@@ -86,21 +87,28 @@ def main() -> None:
             samples[name].append(visit_pages(ids))
             loads[name].append(os.getloadavg()[0])
 
-    def median(name: str, title: str, visit: int) -> float:
-        return statistics.median(sample[title][visit] for sample in samples[name])
+    def median(name: str, title: str, way: str, visit: int) -> float:
+        return statistics.median(sample[title][way][visit] for sample in samples[name])
 
+    columns = [(way, visit) for way in WAYS for visit in (0, 1)]
+    names = [f"{way[:3]} {('1st', 'rev')[visit]}" for way, visit in columns]
     print(f"Dashboard render seconds, median of {args.repeats} fresh browsers; full store: "
-          f"{args.runs} filler runs + the real runs; baseline: the real runs only")  # fmt: skip
-    print(f"{'page':14s} {'first':>7s} {'revisit':>8s} {'base 1st':>9s} {'base rev':>9s} "
-          f"{'ratio 1st':>9s} {'ratio rev':>9s}")  # fmt: skip
-    worst = 0.0
+          f"{args.runs} filler runs + the real runs; base: the real runs only; nav: in-app "
+          "navigation, rel: full page reload; 1st: first visit, rev: revisit")  # fmt: skip
+    print(f"{'':14s}" + "".join(f"{'full ' + name:>13s}" for name in names)
+          + "".join(f"{'base ' + name:>13s}" for name in names)
+          + "".join(f"{'ratio ' + name:>14s}" for name in names))  # fmt: skip
+    worst = {way: 0.0 for way in WAYS}
     for _, title in PAGES:
-        full = [median("full", title, visit) for visit in (0, 1)]
-        base = [median("baseline", title, visit) for visit in (0, 1)]
-        worst = max(worst, *full)
-        print(f"{title:14s} {full[0]:7.3f} {full[1]:8.3f} {base[0]:9.3f} {base[1]:9.3f} "
-              f"{full[0] / base[0]:9.2f} {full[1] / base[1]:9.2f}")  # fmt: skip
-    print(f"slowest page with {args.runs} runs: {worst:.3f} s (target: under 1 s)")
+        full = [median("full", title, way, visit) for way, visit in columns]
+        base = [median("baseline", title, way, visit) for way, visit in columns]
+        for (way, _visit), value in zip(columns, full, strict=True):
+            worst[way] = max(worst[way], value)
+        ratios = [value / baseline for value, baseline in zip(full, base, strict=True)]
+        print(f"{title:14s}" + "".join(f"{value:13.3f}" for value in full + base)
+              + "".join(f"{value:14.2f}" for value in ratios))  # fmt: skip
+    for way in WAYS:
+        print(f"slowest page with {args.runs} runs, {way}: {worst[way]:.3f} s (target: under 1 s)")
     for name in stores:
         print(
             f"load average (1 min) during the {name} visits: "
