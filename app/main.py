@@ -15,6 +15,7 @@ from dash import Dash, DiskcacheManager
 from . import store_access
 from .cache import configure as configure_cache
 from .layout import frame
+from .plotly_bundle import serve_basic_bundle
 
 PAGE_MODULES = ("cases", "run", "runs", "trajectories", "laws", "web", "export")
 _APP: dict[str, Dash] = {}
@@ -60,5 +61,6 @@ def create_app(db_url: str | None = None, cache_dir: str | Path | None = None) -
         importlib.import_module(f"app.pages.{name}")
     app.layout = frame
     app.server.after_request(_cache_script_chunks)
+    serve_basic_bundle(app, CHUNK_MAX_AGE)
     _APP["app"] = app
     return app
