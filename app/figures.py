@@ -13,6 +13,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
+import plotly.io as pio
 from plotly.colors import qualitative
 
 #: Quantity -> (column names it may have, axis title with unit).
@@ -26,7 +27,11 @@ QUANTITIES = {
     "tension": (("tension", "max_tension"), "nN [N]"),
 }
 COLORS = qualitative.Plotly
-LAYOUT = {"template": "plotly_white", "font": {"size": 13}, "margin": {"l": 70, "r": 20, "t": 60}}
+#: plotly_white's layout (backgrounds, grid lines, fonts) without its per-trace-type defaults for
+#: some 25 trace types (heatmap colour scales, 3-D scenes, ...): the pages draw scatter traces
+#: only, and each figure carries its template (4.4 of 7.2 kB, and its validation, saved).
+TEMPLATE = go.layout.Template(layout=pio.templates["plotly_white"].layout)
+LAYOUT = {"template": TEMPLATE, "font": {"size": 13}, "margin": {"l": 70, "r": 20, "t": 60}}
 
 
 def column(frame: pd.DataFrame, quantity: str) -> pd.Series | None:
