@@ -18,6 +18,8 @@ from ..store_access import fresh_store
 
 #: Where a stored run of each kind opens.
 VIEW_OF = {"fe": "/web", "fit": "/laws", "robust": "/laws"}
+#: The kind of run chosen when the page opens (until the current case asks for another).
+DEFAULT_KIND = "simulate"
 
 
 def layout(**_query) -> html.Div:
@@ -29,11 +31,11 @@ def layout(**_query) -> html.Div:
                     html.Div(id="run-case", className="muted"),
                     html.Label("Kind of run"),
                     dcc.RadioItems(
-                        id="run-kind", options=list(RUN_KINDS), value="simulate", inline=True
+                        id="run-kind", options=list(RUN_KINDS), value=DEFAULT_KIND, inline=True
                     ),
                     html.Label("Options (a JSON object; see the defaults below)"),
                     dcc.Textarea(id="run-options", value="{}", style={"width": "100%"}),
-                    html.Div(id="run-options-hint", className="muted"),
+                    html.Div(options_hint(DEFAULT_KIND), id="run-options-hint", className="muted"),
                     html.Div(
                         [
                             html.Button("Launch", id="run-launch", n_clicks=0),
@@ -61,16 +63,22 @@ dash.register_page(__name__, path="/run", title="Run", name="Run", layout=layout
     Output("run-case", "children"),
     Output("run-kind", "value"),
     Input("current-case", "data"),
+    State("run-kind", "value"),
 )
-def show_case(current):
+def show_case(current, kind):
+    """The current case; its first kind of run chosen (left as it is when it is already the
+    chosen one: the options hint rendered with the page stands, no second round trip)."""
     if not current:
         return "No current case: choose one on the Cases page.", no_update
     state = "valid" if current.get("valid") else f"invalid: {current.get('message')}"
     kinds = RUN_KINDS_FOR.get(current.get("kind"), ("simulate",))
-    return f"Current case: {current['name']} ({current['kind']}, {state})", kinds[0]
+    first = no_update if kinds[0] == kind else kinds[0]
+    return f"Current case: {current['name']} ({current['kind']}, {state})", first
 
 
-@callback(Output("run-options-hint", "children"), Input("run-kind", "value"))
+@callback(
+    Output("run-options-hint", "children"), Input("run-kind", "value"), prevent_initial_call=True
+)
 def options_hint(kind):
     """The options the chosen job accepts, with their defaults (the job module's OPTIONS)."""
     from workbench.jobs import job_module
