@@ -3,6 +3,8 @@ read its problem as equations.  The edited case becomes the session's current ca
 
 from __future__ import annotations
 
+import hashlib
+
 import dash
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html, no_update
 
@@ -124,17 +126,29 @@ def _current(label: str, data: dict, error: InputError | None) -> dict:
     }
 
 
+def _equations(data: dict) -> dcc.Markdown:
+    """The case's problem as equations (MathJax typesets them once they are in the page).
+
+    The id follows the text: an edited case gets a new Markdown component, typeset afresh
+    (MathJax replaces the formulas' DOM, so an updated Markdown would keep showing the old)."""
+    text = case_equations(data)
+    digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+    return dcc.Markdown(text, mathjax=True, id=f"case-equations-{digest}")
+
+
 @callback(
     Output("case-form", "children"),
     Output("case-status", "children"),
     Output("current-case", "data"),
+    Output("case-equations", "children"),
     Input("case-choice", "value"),
     Input("case-upload", "contents"),
     State("case-upload", "filename"),
     State("current-case", "data"),
 )
 def load_case(label, contents, filename, current):
-    """A case from the list (or the session's edited copy of it) or from an upload."""
+    """A case from the list (or the session's edited copy of it) or from an upload, with its
+    equations (in the same response: no second round trip for them)."""
     try:
         if ctx.triggered_id == "case-upload" and contents:
             label = f"upload:{filename}"
@@ -146,34 +160,26 @@ def load_case(label, contents, filename, current):
         else:
             data = casework.read_catalogue_case(label)
     except InputError as error:
-        return no_update, html.Div(f"✘ {error}", className="status-bad"), no_update
+        return no_update, html.Div(f"✘ {error}", className="status-bad"), no_update, no_update
     error = casework.validate_case(data)
-    return _form(data), _status(data, error, True), _current(label, data, error)
-
-
-@callback(
-    Output("case-equations", "children"),
-    Input("current-case", "data"),
-    prevent_initial_call=True,  # load_case sets the current case when the page renders
-)
-def show_equations(current):
-    """The current case's problem as equations, typeset once the form is up (MathJax: the
-    Markdown component, whose scripts are large, is only created here)."""
-    return dcc.Markdown(case_equations(current["data"]), mathjax=True) if current else ""
+    form, status = _form(data), _status(data, error, True)
+    return form, status, _current(label, data, error), _equations(data)
 
 
 @callback(
     Output({"type": "case-message", "path": ALL}, "children"),
     Output("case-status", "children", allow_duplicate=True),
     Output("current-case", "data", allow_duplicate=True),
+    Output("case-equations", "children", allow_duplicate=True),
     Input({"type": "case-field", "path": ALL, "text": ALL}, "value"),
     State("current-case", "data"),
     prevent_initial_call=True,
 )
 def edit_case(values, current):
-    """Apply the form to the current case and validate it with the CLI's loader."""
+    """Apply the form to the current case, validate it with the CLI's loader, show its
+    equations (edited numbers appear in them)."""
     if not current or not ctx.triggered_id:
-        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update
+        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update, no_update
     ids = [item["id"] for item in ctx.inputs_list[0]]
     edits = {
         key["path"]: (value, bool(key["text"])) for key, value in zip(ids, values, strict=True)
@@ -181,10 +187,10 @@ def edit_case(values, current):
     base = current["data"]
     data = casework.apply_edits(base, edits)
     if data == base:  # the form was (re)rendered, nothing edited: load_case already validated
-        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update
+        return [no_update] * len(ctx.outputs_list[0]), no_update, no_update, no_update
     error = casework.validate_case(data)
     fields = casework.editable_fields(base)
     target = casework.field_for_error(error, fields) if error else None
     messages = [str(error) if item["id"]["path"] == target else "" for item in ctx.outputs_list[0]]
     status = _status(data, error, target is None)
-    return messages, status, _current(current["label"], data, error)
+    return messages, status, _current(current["label"], data, error), _equations(data)

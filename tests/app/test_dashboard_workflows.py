@@ -5,6 +5,7 @@ downloads with the fitted parameters in it."""
 from __future__ import annotations
 
 import time
+import unicodedata
 
 import numpy as np
 import pytest
@@ -77,6 +78,28 @@ def test_invalid_parameter_shows_the_cli_message_beside_the_field(browser):
     set_text(value, "0.0")
     wait_until(lambda: message.text == "", timeout=15)
     browser.wait_for_contains_text("#case-status", "is valid", timeout=10)
+    assert browser.get_logs() == []
+
+
+def typeset_text(duo) -> str:
+    """The typeset equations' characters (the glyphs of MathJax's SVG, NFKC-normalised: 𝑡 is
+    t; no spaces), one formula after another, separated by "|"."""
+    script = """
+        return [...document.querySelectorAll('#case-equations mjx-container')]
+            .map((math) => [...math.querySelectorAll('[data-c]')]
+                .map((glyph) => String.fromCodePoint(parseInt(glyph.dataset.c, 16))).join(''))
+            .join('|');
+    """
+    return "".join(unicodedata.normalize("NFKC", duo.driver.execute_script(script)).split())
+
+
+def test_edited_end_time_appears_in_the_typeset_equations(browser):
+    open_page(browser, "/")
+    wait_until(lambda: typeset_text(browser).endswith("|t=60s"), timeout=20)
+    value, _ = field(browser, "t_end")
+    set_text(value, "45")
+    wait_until(lambda: typeset_text(browser).endswith("|t=45s"), timeout=15)
+    assert "t=60s" not in typeset_text(browser)
     assert browser.get_logs() == []
 
 
