@@ -1,16 +1,65 @@
-"""The problem of a case as equations (Markdown with LaTeX, rendered by MathJax in the page).
+"""The problem of a case as equations: paragraphs of text and LaTeX formulas (drawn as MathML,
+:mod:`app.mathml`), with the case's own values and names as separate pieces.
 
 The dynamics are those implemented in :mod:`problems.spinweb.hub_coiled` (thesis Eqs. 3.39–3.43)
 and :mod:`problems.spinweb.spool_coiled` (Eqs. 3.34–3.35); the web OCP's cost and constraints
 are those built by :func:`problems.spinweb.ocp.web_ocp`; a benchmark OCP shows its own
-expressions as written in its case file.
+expressions as written in its case file.  Text from a case file is never LaTeX: numbers are
+formatted here, other values go into formulas through :func:`app.mathml.tex_text` and into the
+text as plain strings or code.
 """
 
 from __future__ import annotations
 
+import re
+from dataclasses import dataclass
 from typing import Any
 
 from .casework import case_kind
+from .mathml import tex_text
+
+
+@dataclass(frozen=True)
+class Math:
+    """A LaTeX formula, in the line (``display`` False) or as a paragraph of its own."""
+
+    tex: str
+    display: bool = False
+
+
+@dataclass(frozen=True)
+class Bold:
+    text: str
+
+
+@dataclass(frozen=True)
+class Code:
+    text: str
+
+
+Piece = str | Math | Bold | Code
+Paragraph = tuple[Piece, ...]
+
+_MARKS = re.compile(r"(\*\*.+?\*\*|\$.+?\$)", re.DOTALL)
+
+
+def prose(template: str) -> Paragraph:
+    """One of this module's own texts as pieces: ``**bold**`` and ``$formula$`` marked as in
+    Markdown (never applied to text from a case file)."""
+    pieces: list[Piece] = []
+    for part in _MARKS.split(" ".join(template.split())):
+        if part.startswith("**"):
+            pieces.append(Bold(part[2:-2]))
+        elif part.startswith("$"):
+            pieces.append(Math(part[1:-1]))
+        elif part:
+            pieces.append(part)
+    return tuple(pieces)
+
+
+def display(tex: str) -> Paragraph:
+    return (Math(" ".join(tex.split()), display=True),)
+
 
 HUB_COILED = r"""
 **Hub-coiled arms** (thesis §3.2.4), state $x = (\omega, \alpha, \dot\alpha)$, control $M$;
@@ -72,58 +121,60 @@ LAWS = {
 }
 
 
+def _document(text: str) -> list[Paragraph]:
+    """This module's own text (paragraphs split by blank lines, ``$$`` display formulas)."""
+    paragraphs = [part.strip() for part in re.split(r"\n\s*\n", text) if part.strip()]
+    return [display(part[2:-2]) if part.startswith("$$") else prose(part) for part in paragraphs]
+
+
 def _value(table: dict[str, Any], name: str) -> Any:
     entry = table.get(name)
     return entry.get("value") if isinstance(entry, dict) else entry
 
 
 def _number(value: Any, unit: str) -> str:
+    """LaTeX for a value of the case: a number formatted here, anything else as escaped text."""
     if value is None:
         return r"\text{default}"
     try:
         return rf"{float(value):.6g}\ \mathrm{{{unit}}}" if unit else f"{float(value):.6g}"
     except (TypeError, ValueError):
-        return rf"\text{{{value}}}"
+        return tex_text(value)
 
 
-def _dynamics(data: dict[str, Any]) -> str:
+def _dynamics(data: dict[str, Any]) -> list[Paragraph]:
     kind = data.get("model", {}).get("kind", "hub-coiled")
-    return SPOOL_COILED if kind == "spool-coiled" else HUB_COILED
+    return _document(SPOOL_COILED if kind == "spool-coiled" else HUB_COILED)
 
 
-def _web_ocp(data: dict[str, Any]) -> str:
+def _web_ocp(data: dict[str, Any]) -> list[Paragraph]:
     p, ocp = data.get("parameters", {}), data.get("ocp", {})
     cost = r"J = \int_0^{t_f} M^2\,dt"
     if ocp.get("cost") == "torque-and-rate":
         weight = _number(ocp.get("rate_weight", 0.0), "")
         cost = rf"J = \int_0^{{t_f}} \big(M^2 + w(\omega-\omega_f)^2\big)\,dt, \quad w = {weight}"
-    t_f = "free" if ocp.get("free_final_time") else _number(_value(p, "final_time"), "s")
+    t_f = r"\text{free}" if ocp.get("free_final_time") else _number(_value(p, "final_time"), "s")
     torque_unit = r"N\,m"
-    return rf"""
-**Cost** (Eq. 3.44):
-$$
-{cost}
-$$
+    return [
+        prose("**Cost** (Eq. 3.44):"),
+        display(cost),
+        prose(
+            r"""**Constraints**: two phases (coil-off, then straight arms) linked by continuity of
+            $(\omega, \alpha, \dot\alpha)$ at the free switch time $\alpha = -\pi/2$;"""
+        ),
+        display(
+            rf"""\omega \ge \omega_{{min}} = {_number(_value(p, "omega_min"), "rad/s")}, \qquad
+            0 \le M \le M_{{max}} = {_number(_value(p, "torque_bound"), torque_unit)}, \qquad
+            |\dot\alpha| \le {_number(ocp.get("alpha_dot_bound", 10.0), "rad/s")}"""
+        ),
+        display(
+            rf"""\alpha(t_f) = 0, \quad \dot\alpha(t_f) = 0, \quad
+            \omega(t_f) = \omega_f = {_number(_value(p, "omega_f"), "rad/s")}, \quad t_f = {t_f}"""
+        ),
+    ]
 
 
-**Constraints**: two phases (coil-off, then straight arms) linked by continuity of
-$(\omega, \alpha, \dot\alpha)$ at the free switch time $\alpha = -\pi/2$;
-
-$$
-\omega \ge \omega_{{min}} = {_number(_value(p, "omega_min"), "rad/s")}, \qquad
-0 \le M \le M_{{max}} = {_number(_value(p, "torque_bound"), torque_unit)}, \qquad
-|\dot\alpha| \le {_number(ocp.get("alpha_dot_bound", 10.0), "rad/s")}
-$$
-
-$$
-\alpha(t_f) = 0, \quad \dot\alpha(t_f) = 0, \quad
-\omega(t_f) = \omega_f = {_number(_value(p, "omega_f"), "rad/s")}, \quad t_f = {t_f}
-$$
-
-"""
-
-
-def _physics(data: dict[str, Any]) -> str:
+def _physics(data: dict[str, Any]) -> list[Paragraph]:
     law = data.get("law", {})
     name = law.get("name", "none")
     values = ", ".join(
@@ -133,51 +184,57 @@ def _physics(data: dict[str, Any]) -> str:
     )
     wrappers = [key for key, value in law.items() if isinstance(value, dict)]
     formula = LAWS.get(name, r"M = M(\omega, t)")
-    text = f"**Feedback law** `{name}`:\n\n$$\n{formula}\n$$\n"
-    if values:
-        text += f"\n\nwith {values}"
+    paragraphs = [(Bold("Feedback law"), " ", Code(str(name)), ":"), display(formula)]
+    details: list[Piece] = [f"with {values}"] if values else []
     if wrappers:
-        text += f"; wrapped by {', '.join(wrappers)}"
+        details.append(f"; wrapped by {', '.join(wrappers)}")
+    if details:
+        paragraphs.append(tuple(details))
     end = data.get("simulation", {}).get("t_end")
     if end is not None:
-        text += f"\n\nSimulated until $t = {_number(end, 's')}$."
-    return text
+        paragraphs.append(("Simulated until ", Math(f"t = {_number(end, 's')}"), "."))
+    return paragraphs
 
 
-def _code(expression: Any) -> str:
-    return f"`{expression}`"
+def _state_name(name: str) -> str:
+    """A state's name in a formula: one ASCII letter as it is, any other name as text."""
+    return name if re.fullmatch(r"[A-Za-z]", name) else tex_text(name)
 
 
-def _benchmark(data: dict[str, Any]) -> str:
-    lines = [f"**{data.get('name', 'problem')}**: {data.get('description', '')}"]
+def _benchmark(data: dict[str, Any]) -> list[Paragraph]:
+    heading = (Bold(str(data.get("name", "problem"))), f": {data.get('description', '')}")
+    paragraphs: list[Paragraph] = [heading]
     for phase in data.get("phase", []):
-        lines.append(
-            f"\n**Phase {phase.get('name', '')}**, t from {phase.get('initial_time')} "
-            f"to {phase.get('final_time')}"
+        paragraphs.append(
+            (
+                Bold(f"Phase {phase.get('name', '')}"),
+                f", t from {phase.get('initial_time')} to {phase.get('final_time')}",
+            )
         )
         for state, rhs in phase.get("dynamics", {}).items():
-            lines.append(f"- $\\dot{{{state}}}$ = {_code(rhs)}")
+            dot = Math(rf"\dot{{{_state_name(str(state))}}}")
+            paragraphs.append(("• ", dot, " = ", Code(str(rhs))))
         if "lagrange" in phase:
-            lines.append(f"- running cost $L$ = {_code(phase['lagrange'])}")
+            paragraphs.append(("• running cost ", Math("L"), " = ", Code(str(phase["lagrange"]))))
         for name, spec in {**phase.get("states", {}), **phase.get("controls", {})}.items():
             spec = spec if isinstance(spec, dict) else {}
             bounds = {key: value for key, value in spec.items() if key != "scale"}
-            lines.append(f"- {name}: {bounds or 'free'}")
+            paragraphs.append((f"• {name}: {bounds or 'free'}",))
         for item in phase.get("path", []):
-            lines.append(f"- path constraint {_code(item)}")
+            paragraphs.append(("• path constraint ", Code(str(item))))
     objective = data.get("objective", {})
     if objective:
-        lines.append(f"\n**Objective**: {objective}")
+        paragraphs.append((Bold("Objective"), f": {objective}"))
     for item in data.get("boundary", []):
-        lines.append(f"- boundary {_code(item)}")
-    return "\n".join(lines)
+        paragraphs.append(("• boundary ", Code(str(item))))
+    return paragraphs
 
 
-def case_equations(data: dict[str, Any]) -> str:
-    """Markdown (LaTeX between ``$``) for the model, cost and constraints of a case."""
+def case_equations(data: dict[str, Any]) -> list[Paragraph]:
+    """The model, cost and constraints of a case as paragraphs of text and formulas."""
     kind = case_kind(data)
     if kind == "benchmark-ocp":
         return _benchmark(data)
     if kind == "web-ocp":
         return _dynamics(data) + _web_ocp(data)
-    return _dynamics(data) + "\n" + _physics(data)
+    return _dynamics(data) + _physics(data)

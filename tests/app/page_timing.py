@@ -22,9 +22,10 @@ from selenium.webdriver.support.ui import WebDriverWait
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 
 #: CSS selectors that all match once a page shows its content: its heaviest visible element
-#: (plots with their traces drawn, tables with their rows, typeset equations), not a container.
+#: (plots with their traces drawn, tables with their rows, equations drawn as MathML), not a
+#: container.
 READY = {
-    "/": ("#case-form fieldset", "#case-equations mjx-container"),
+    "/": ("#case-form fieldset", "#case-equations math"),
     "/run": ("#run-case:not(:empty)", "#run-options-hint:not(:empty)"),
     "/runs": ("#runs-grid .ag-row .ag-cell", "#runs-count:not(:empty)"),
     "/trajectories": ("#trajectory-table", "#trajectory-figure g.trace"),

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import base64
 import copy
+import xml.etree.ElementTree as ET
 
 import pytest
 
 from app import casework
-from app.equations import case_equations
+from app.equations import Code, Math, case_equations
+from app.mathml import ELEMENTS, to_mathml
 from problems.spinweb.cases import case_from_dict
 from problems.spinweb.ocp_case import load_web_ocp
 from workbench.errors import InputError
@@ -55,7 +57,8 @@ def test_every_shipped_case_is_valid_and_has_equations():
     for label in casework.catalogue():
         data = casework.read_catalogue_case(label)
         assert casework.validate_case(data) is None, label
-        assert "$" in case_equations(data) or casework.case_kind(data) == "benchmark-ocp"
+        formulas = _formulas(data)
+        assert formulas and all(markup is not None for markup in formulas), label
 
 
 def test_user_text_is_never_evaluated():
@@ -96,3 +99,41 @@ def test_upload_is_parsed_by_toml_and_size_limited():
         casework.parse_upload(_upload("[parameters\nweb_mass = 1"), "bad.toml")
     with pytest.raises(InputError, match="not a UTF-8 text file"):
         casework.parse_upload("data:x;base64,//79", "binary.toml")
+
+
+def _formulas(data: dict) -> list[str | None]:
+    """The MathML of every formula of a case's equations."""
+    pieces = [piece for paragraph in case_equations(data) for piece in paragraph]
+    return [to_mathml(piece.tex, piece.display) for piece in pieces if isinstance(piece, Math)]
+
+
+def _leaves(markup: str) -> list[tuple[str, str]]:
+    """(element, text) of every MathML token with visible text, in order."""
+    return [
+        (node.tag, node.text) for node in ET.fromstring(markup).iter() if (node.text or "").strip()
+    ]
+
+
+def test_equations_are_mathml_with_the_edited_value():
+    _, data = _edited("cases/yoyo.toml", "simulation/t_end", "45")
+    last = _formulas(data)[-1]
+    assert last.startswith('<math display="inline">\n')
+    assert _leaves(last) == [("mi", "t"), ("mo", "="), ("mn", "45"), ("mi", "s")]
+    display = next(markup for markup in _formulas(data) if 'display="block"' in markup)
+    fraction = ET.fromstring(display).find(".//mfrac")  # Eq. 3.41: omega_dot = (...) / J_0
+    assert [node.text for node in fraction[1].iter() if node.text] == ["J", "0"]
+
+
+def test_hostile_text_is_escaped_text_in_formulas_and_code_in_the_page():
+    hostile = "</math><script>alert(1)</script> {x}\\href$"
+    _, data = _edited("cases/yoyo.toml", "simulation/t_end", hostile, True)
+    data["law"]["name"] = hostile
+    last = _formulas(data)[-1]
+    assert "<script>" not in last and "&lt;/math&gt;&lt;script&gt;" in last
+    assert _leaves(last)[-1] == ("mtext", hostile.replace(" ", "\N{NO-BREAK SPACE}"))
+    assert {node.tag for node in ET.fromstring(last).iter()} <= ELEMENTS
+    pieces = [piece for paragraph in case_equations(data) for piece in paragraph]
+    assert Code(hostile) in pieces  # the law's name: React text, not markup
+    # what the converter would turn into markup or a link is refused, not passed on
+    assert to_mathml(r"\text{<script>alert(1)</script>}") is None
+    assert to_mathml(r"\href{javascript:alert(1)}{x}") is None

@@ -81,26 +81,60 @@ def test_invalid_parameter_shows_the_cli_message_beside_the_field(browser):
     assert browser.get_logs() == []
 
 
-def typeset_text(duo) -> str:
-    """The typeset equations' characters (the glyphs of MathJax's SVG, NFKC-normalised: 𝑡 is
-    t; no spaces), one formula after another, separated by "|"."""
+def formula_text(duo) -> str:
+    """The drawn formulas' text (their MathML's characters, NFKC-normalised, no spaces), one
+    formula after another, separated by "|"."""
     script = """
-        return [...document.querySelectorAll('#case-equations mjx-container')]
-            .map((math) => [...math.querySelectorAll('[data-c]')]
-                .map((glyph) => String.fromCodePoint(parseInt(glyph.dataset.c, 16))).join(''))
-            .join('|');
+        return [...document.querySelectorAll('#case-equations math')]
+            .map((math) => math.textContent).join('|');
     """
     return "".join(unicodedata.normalize("NFKC", duo.driver.execute_script(script)).split())
 
 
-def test_edited_end_time_appears_in_the_typeset_equations(browser):
+#: What the page holds of MathML and of MathJax: formulas in the MathML namespace, a fraction
+#: drawn taller than a letter (the browser lays MathML out), MathJax's scripts and elements.
+MATH_STATE = """
+const maths = [...document.querySelectorAll('#case-equations math')];
+const height = (selector) => document.querySelector('#case-equations ' + selector)
+    .getBoundingClientRect().height;
+return {
+    mathml: maths.length > 0 && maths.every(
+        (math) => math.namespaceURI === 'http://www.w3.org/1998/Math/MathML'),
+    fraction_over_letter: height('mfrac') / height('mi'),
+    mathjax: performance.getEntriesByType('resource')
+        .filter((entry) => /mathjax/i.test(entry.name)).length
+        + document.querySelectorAll('mjx-container').length + (window.MathJax ? 1 : 0),
+    scripts: document.querySelectorAll('#case-equations script').length,
+    pwned: window.pwned === true,
+};
+"""
+
+
+def test_equations_are_mathml_and_show_an_edited_value(browser):
     open_page(browser, "/")
-    wait_until(lambda: typeset_text(browser).endswith("|t=60s"), timeout=20)
+    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=20)
+    state = browser.driver.execute_script(MATH_STATE)
+    assert state["mathml"] and state["mathjax"] == 0
+    assert state["fraction_over_letter"] > 1.5
     value, _ = field(browser, "t_end")
     set_text(value, "45")
-    wait_until(lambda: typeset_text(browser).endswith("|t=45s"), timeout=15)
-    assert "t=60s" not in typeset_text(browser)
+    wait_until(lambda: formula_text(browser).endswith("|t=45s"), timeout=15)
+    assert "t=60s" not in formula_text(browser)
     assert browser.get_logs() == []
+
+
+def test_hostile_text_in_a_formula_stays_text(browser):
+    open_page(browser, "/")
+    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=20)
+    value, _ = field(browser, "t_end")
+    hostile = "</math><script>window.pwned=true</script><img src=x onerror=window.pwned=true>"
+    set_text(value, hostile)
+    wait_until(lambda: formula_text(browser).endswith("|t=" + "".join(hostile.split())))
+    state = browser.driver.execute_script(MATH_STATE)
+    assert state["scripts"] == 0 and not state["pwned"]
+    assert browser.driver.find_elements(By.CSS_SELECTOR, "#case-equations img") == []
+    set_text(value, "60")
+    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=15)
 
 
 def choose_case(duo, label: str) -> None:
