@@ -8,8 +8,9 @@ import json
 
 import dash
 from dash._utils import to_json
-from page_timing import page_query, render_seconds
+from page_timing import navigate_seconds, page_query, render_seconds
 from plotly.offline import get_plotlyjs_version
+from selenium.webdriver.support.ui import WebDriverWait
 
 from app.layout import PAGES
 from app.main import create_app
@@ -55,4 +56,25 @@ def test_graphs_load_the_basic_bundle(browser, seeded):
         "return [Plotly.version, Object.keys(Plotly.PlotSchema.get().traces).sort()]"
     )
     assert plotly == [get_plotlyjs_version(), list(TRACE_TYPES)]
+    assert browser.get_logs() == []
+
+
+#: plotly.js loads of this page so far (resource entries of Dash's plotly.js URL).
+PLOTLY_LOADS = (
+    "return performance.getEntriesByType('resource')"
+    ".filter((entry) => entry.name.endsWith('/plotly/package_data/plotly.min.js')).length"
+)
+
+
+def test_plotly_is_preloaded_on_a_page_without_plots_and_loaded_once(browser, seeded):
+    driver = browser.driver
+    render_seconds(driver, browser.server_url + "/", "/")  # the Cases page: no plot
+    assert driver.find_elements("css selector", "#_pages_content .dash-graph") == []
+    ready = "return typeof window.Plotly === 'object' && typeof Plotly.react === 'function'"
+    WebDriverWait(driver, 20, poll_frequency=0.05).until(lambda d: d.execute_script(ready))
+    assert driver.execute_script("return Plotly.version") == get_plotlyjs_version()
+    assert driver.execute_script(PLOTLY_LOADS) == 1
+    path = "/trajectories"
+    navigate_seconds(driver, path, page_query(path, seeded[1]))
+    assert driver.execute_script(PLOTLY_LOADS) == 1  # the plot used the preloaded bundle
     assert browser.get_logs() == []
