@@ -137,7 +137,8 @@ def _number(value: Any, unit: str) -> str:
     if value is None:
         return r"\text{default}"
     try:
-        return rf"{float(value):.6g}\ \mathrm{{{unit}}}" if unit else f"{float(value):.6g}"
+        # {\rm …}, not \mathrm{…}: latex2mathml drops \mathrm on a single letter (s → italic s)
+        return rf"{float(value):.6g}\ {{\rm {unit}}}" if unit else f"{float(value):.6g}"
     except (TypeError, ValueError):
         return tex_text(value)
 

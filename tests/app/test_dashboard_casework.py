@@ -119,6 +119,8 @@ def test_equations_are_mathml_with_the_edited_value():
     last = _formulas(data)[-1]
     assert last.startswith('<math display="inline">\n')
     assert _leaves(last) == [("mi", "t"), ("mo", "="), ("mn", "45"), ("mi", "s")]
+    unit = [node for node in ET.fromstring(last).iter("mi") if node.text == "s"][0]
+    assert unit.get("mathvariant") == "normal"  # an upright unit, not the variable s
     display = next(markup for markup in _formulas(data) if 'display="block"' in markup)
     fraction = ET.fromstring(display).find(".//mfrac")  # Eq. 3.41: omega_dot = (...) / J_0
     assert [node.text for node in fraction[1].iter() if node.text] == ["J", "0"]
