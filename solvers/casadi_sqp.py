@@ -34,6 +34,10 @@ SQP_STATUS = {
 }
 
 
+#: Tightest KKT tolerance asked of the BFGS iteration, whose last digits stall (web case 1 and
+#: the brachistochrone end with Search_Direction_Becomes_Too_Small at 1e-10).
+BFGS_TOL = 1e-8
+
 _C_STDIO = ctypes.CDLL(None)
 
 
@@ -77,6 +81,9 @@ class CasadiSQP(Backend):
             "error_on_fail": False,
         }
         sqp.update(options.extra)
+        if sqp["hessian_approximation"] == "limited-memory":
+            sqp["tol_pr"] = max(sqp["tol_pr"], BFGS_TOL)
+            sqp["tol_du"] = max(sqp["tol_du"], BFGS_TOL)
         return sqp
 
     def solve(self, nlp: NLP, options: SolverOptions) -> NLPResult:
@@ -89,7 +96,8 @@ class CasadiSQP(Backend):
             args["lam_x0"] = nlp.lam_z0 if nlp.lam_z0 is not None else np.zeros(len(nlp.z0))
         with quiet:
             start = time.perf_counter()
-            problem = {"x": nlp.z, "f": nlp.f, "g": nlp.g}
+            scale = objective_scale(nlp)
+            problem = {"x": nlp.z, "f": scale * nlp.f, "g": nlp.g}
             solver = ca.nlpsol("ocp_sqp", "sqpmethod", problem, self.sqp_options(options))
             setup = time.perf_counter() - start
             start = time.perf_counter()
@@ -109,11 +117,25 @@ class CasadiSQP(Backend):
             backend=self.name,
             status=status,
             message=f"sqpmethod/qpOASES: {raw}",
-            objective=float(out["f"]),
+            objective=float(out["f"]) / scale,
             iterations=int(stats.get("iter_count", 0)),
             setup_seconds=setup,
             solve_seconds=elapsed,
             z=z,
-            lam_g=np.asarray(out["lam_g"]).ravel(),
-            lam_z=np.asarray(out["lam_x"]).ravel(),
+            lam_g=np.asarray(out["lam_g"]).ravel() / scale,
+            lam_z=np.asarray(out["lam_x"]).ravel() / scale,
         )
+
+
+def objective_scale(nlp: NLP) -> float:
+    """1 / max(1, |f(z0)|): the objective SQP minimises is of order one at the start.
+
+    qpOASES on the BFGS QPs of web case 1 (f ≈ 7e8 at the simulated guess) converged to IPOPT's
+    optimum only with the objective scaled by 1e-9 to 3e-9; unscaled, or by 1e-6, it diverged,
+    and by 1e-7 it stopped at another point.  Multipliers scale with the objective and are
+    returned unscaled.
+    """
+    import casadi as ca
+
+    value = float(ca.Function("f0", [nlp.z], [nlp.f])(nlp.z0))
+    return 1.0 / max(1.0, abs(value)) if np.isfinite(value) else 1.0

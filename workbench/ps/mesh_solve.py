@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -36,6 +36,8 @@ class SolveOptions:
     max_nodes: int = 3000
     min_degree: int = 3
     max_degree: int = 14
+    #: Passed to the backend as is (IPOPT options for ``ipopt``, sqpmethod options for ``sqp``).
+    backend_options: dict = field(default_factory=dict)
 
 
 def solve_on_mesh(
@@ -62,6 +64,7 @@ def solve_on_mesh(
         max_iterations=options.max_iterations,
         verbose=options.verbose,
         near_optimal_start=previous is not None and previous.success,
+        extra=dict(options.backend_options),
     )
     result = (
         backend.unavailable_result(nlp, reason) if reason else backend.solve(nlp, solver_options)
