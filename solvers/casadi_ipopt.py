@@ -7,6 +7,7 @@ import time
 import numpy as np
 
 from solvers.base import NLP, Backend, NLPResult, SolverOptions
+from solvers.failure import option_error
 
 #: IPOPT return statuses mapped to the common statuses.
 IPOPT_STATUS = {
@@ -55,12 +56,15 @@ class CasadiIpopt(Backend):
         import casadi as ca
 
         start = time.perf_counter()
-        solver = ca.nlpsol(
-            "ocp",
-            "ipopt",
-            {"x": nlp.z, "f": nlp.f, "g": nlp.g},
-            {"ipopt": self.ipopt_options(options), "print_time": False, "error_on_fail": False},
-        )
+        try:
+            solver = ca.nlpsol(
+                "ocp",
+                "ipopt",
+                {"x": nlp.z, "f": nlp.f, "g": nlp.g},
+                {"ipopt": self.ipopt_options(options), "print_time": False, "error_on_fail": False},
+            )
+        except RuntimeError as error:  # an option IPOPT does not know or a bad value
+            return self.failure_result(nlp, option_error(error))
         setup = time.perf_counter() - start
         args = {"x0": nlp.z0, "lbx": nlp.lbz, "ubx": nlp.ubz, "lbg": nlp.lbg, "ubg": nlp.ubg}
         if options.warm_start and nlp.lam_g0 is not None:

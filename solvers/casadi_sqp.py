@@ -23,7 +23,7 @@ from contextlib import contextmanager, nullcontext
 import numpy as np
 
 from solvers.base import NLP, Backend, NLPResult, SolverOptions
-from solvers.failure import failed_result
+from solvers.failure import failed_result, option_error
 
 #: sqpmethod return statuses mapped to the common statuses.
 SQP_STATUS = {
@@ -98,7 +98,10 @@ class CasadiSQP(Backend):
             start = time.perf_counter()
             scale = objective_scale(nlp)
             problem = {"x": nlp.z, "f": scale * nlp.f, "g": nlp.g}
-            solver = ca.nlpsol("ocp_sqp", "sqpmethod", problem, self.sqp_options(options))
+            try:
+                solver = ca.nlpsol("ocp_sqp", "sqpmethod", problem, self.sqp_options(options))
+            except RuntimeError as error:  # an option sqpmethod does not know or a bad value
+                return failed_result(self.name, nlp, option_error(error), 0.0, 0.0)
             setup = time.perf_counter() - start
             start = time.perf_counter()
             try:

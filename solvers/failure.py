@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from solvers.base import NLP, NLPResult
@@ -22,3 +24,11 @@ def failed_result(backend: str, nlp: NLP, message: str, setup: float, elapsed: f
         np.zeros(m),
         np.zeros(n),
     )
+
+
+def option_error(error: Exception) -> str:
+    """One line for a solver that rejected its options: CasADi's innermost message (the last
+    ``.../file.cpp:N: message`` line, without its path)."""
+    messages = re.findall(r"^\.\.\./\S+:\d+: (.+)$", str(error), flags=re.MULTILINE)
+    reason = messages[-1] if messages else str(error).strip().splitlines()[0]
+    return f"the solver rejected its options: {reason}; fix [solver].backend_options"

@@ -113,6 +113,8 @@ class SolverSpec(_Strict):
     max_segments: int | None = Field(None, ge=1)
     max_nodes: int | None = Field(None, ge=2)
     refine: bool | None = None
+    #: Passed to the backend as is, e.g. ``{ hessian_approximation = "limited-memory" }`` for sqp.
+    backend_options: dict[str, str | bool | int | float] | None = None
 
     def options(self) -> dict[str, Any]:
         """The keyword arguments of ``SolveOptions`` this section sets."""
