@@ -2,8 +2,8 @@
 
 IPOPT through CasADi (default), IPOPT through its C API (cyipopt, CasADi derivatives) and the
 same transcription written as a Pyomo model (PyNumero + cyipopt): measured agreement 0 and
-5e-14 relative in J.  CasADi's SQP (sqpmethod + qpOASES) with a BFGS Hessian, as SNOPT uses: measured
-9e-11 in J, 9e-9 in z and 2e-8 in the costates against IPOPT with its bound relaxation
+5e-14 relative in J.  CasADi's SQP (sqpmethod + qpOASES) with a BFGS Hessian, as SNOPT uses:
+measured 9e-11 in J, 9e-9 in z and 2e-8 in the costates against IPOPT with its bound relaxation
 (bound_relax_factor, 1e-8 by default) turned down to 1e-12 — at the default IPOPT's J sits 9.9e-7
 lower, because it may cross ω ≥ ω_min by that relaxation and J is steep in ω_min.
 """
