@@ -23,7 +23,7 @@ from contextlib import contextmanager, nullcontext
 import numpy as np
 
 from solvers.base import NLP, Backend, NLPResult, SolverOptions
-from solvers.failure import failed_result, option_error
+from solvers.failure import option_error
 
 #: sqpmethod return statuses mapped to the common statuses.
 SQP_STATUS = {
@@ -101,14 +101,14 @@ class CasadiSQP(Backend):
             try:
                 solver = ca.nlpsol("ocp_sqp", "sqpmethod", problem, self.sqp_options(options))
             except RuntimeError as error:  # an option sqpmethod does not know or a bad value
-                return failed_result(self.name, nlp, option_error(error), 0.0, 0.0)
+                return self.failure_result(nlp, option_error(error))
             setup = time.perf_counter() - start
             start = time.perf_counter()
             try:
                 out = solver(**args)
             except RuntimeError as error:  # evaluation or QP errors raised by casadi
                 elapsed = time.perf_counter() - start
-                return failed_result(self.name, nlp, f"SQP failed: {error}", setup, elapsed)
+                return self.failure_result(nlp, f"SQP failed: {error}", setup, elapsed)
             elapsed = time.perf_counter() - start
         stats = solver.stats()
         raw = stats.get("return_status", "unknown")

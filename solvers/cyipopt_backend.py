@@ -15,7 +15,6 @@ import numpy as np
 
 from solvers.base import NLP, Backend, NLPResult, SolverOptions
 from solvers.casadi_ipopt import CasadiIpopt
-from solvers.failure import failed_result
 from solvers.ipopt_status import status_of_code
 from solvers.nlp_derivatives import NLPDerivatives, fixed_variable_multipliers
 
@@ -92,7 +91,7 @@ class CyIpopt(Backend):
             z, info = problem.solve(nlp.z0, **warm)
         except Exception as error:  # an exception raised inside a callback
             elapsed = time.perf_counter() - start
-            return failed_result(self.name, nlp, f"cyipopt failed: {error}", setup, elapsed)
+            return self.failure_result(nlp, f"cyipopt failed: {error}", setup, elapsed)
         finally:
             problem.close()
         elapsed = time.perf_counter() - start

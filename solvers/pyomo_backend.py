@@ -17,7 +17,6 @@ import numpy as np
 
 from solvers.base import NLP, Backend, NLPResult, SolverOptions
 from solvers.casadi_ipopt import CasadiIpopt
-from solvers.failure import failed_result
 from solvers.ipopt_status import status_of_code
 from solvers.nlp_derivatives import fixed_variable_multipliers
 
@@ -74,7 +73,7 @@ class PyomoCyIpopt(Backend):
             )
         except Exception as error:  # NL writer or evaluation errors
             elapsed = time.perf_counter() - start
-            return failed_result(self.name, nlp, f"Pyomo/cyipopt failed: {error}", setup, elapsed)
+            return self.failure_result(nlp, f"Pyomo/cyipopt failed: {error}", setup, elapsed)
         elapsed = time.perf_counter() - start
         status, raw = status_of_code(results.solver.return_code)
         n = len(nlp.z0)
