@@ -3,7 +3,7 @@
 Validation goes through the same loaders as the CLI (``workbench simulate``, ``solve``, ``fe``):
 :func:`validate_case` returns their one-line :class:`~workbench.errors.InputError`, and
 :func:`field_for_error` finds the form field the error names.  User text is only ever parsed as a
-TOML value (:func:`problems.spinweb.cases.parse_value`), never evaluated.
+TOML value (:func:`workbench.spinweb.cases.parse_value`), never evaluated.
 """
 
 from __future__ import annotations
@@ -17,13 +17,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from problems.spinweb.cases import case_from_dict, parse_value
-from problems.spinweb.ocp import OCPSection
-from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
-from problems.spinweb.parameters import WebParameters
 from workbench.errors import InputError
-from workbench.fe.case import fe_section
 from workbench.ocp.casefile import load_case_data
+from workbench.spinweb.cases import case_from_dict, parse_value
+from workbench.spinweb.fe.case import fe_section
+from workbench.spinweb.ocp import OCPSection
+from workbench.spinweb.ocp_case import is_web_ocp, load_web_ocp
+from workbench.spinweb.parameters import WebParameters
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE_FOLDERS = (ROOT / "problems" / "cases", ROOT / "problems" / "benchmarks")

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import plotly.graph_objects as go
 
-from workbench.fe.animation import animation_figure
 from workbench.jobs.fe import stored_deployment
+from workbench.spinweb.fe.animation import animation_figure
 
 from .figures import LAYOUT
 
@@ -19,7 +19,10 @@ PAUSE = {
 
 
 def deployment_animation(web, snapshots) -> go.Figure:
-    """The FE animation (workbench.fe.animation) with a pause button, in the pages' style."""
+    """The FE animation (:mod:`workbench.spinweb.fe.animation`) with a pause button.
+
+    Styled as the other pages.
+    """
     figure = animation_figure(web, snapshots)
     buttons = [*figure.layout.updatemenus[0].buttons, PAUSE]
     figure.update_layout(

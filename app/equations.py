@@ -1,9 +1,9 @@
 """The problem of a case as equations: paragraphs of text and LaTeX formulas (drawn as MathML,
 :mod:`app.mathml`), with the case's own values and names as separate pieces.
 
-The dynamics are those implemented in :mod:`problems.spinweb.hub_coiled` (thesis Eqs. 3.39–3.43)
-and :mod:`problems.spinweb.spool_coiled` (Eqs. 3.34–3.35); the web OCP's cost and constraints
-are those built by :func:`problems.spinweb.ocp.web_ocp`; a benchmark OCP shows its own
+The dynamics are those implemented in :mod:`workbench.spinweb.hub_coiled` (thesis Eqs. 3.39–3.43)
+and :mod:`workbench.spinweb.spool_coiled` (Eqs. 3.34–3.35); the web OCP's cost and constraints
+are those built by :func:`workbench.spinweb.ocp.web_ocp`; a benchmark OCP shows its own
 expressions as written in its case file.  Text from a case file is never LaTeX: numbers are
 formatted here, other values go into formulas through :func:`app.mathml.tex_text` and into the
 text as plain strings or code.

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import numpy as np
 
-from workbench.fe.case import load_fe_case
-from workbench.fe.kernel import HISTORY_COLUMNS, run_loop
-from workbench.fe.numpy_step import new_state, numpy_step
-from workbench.fe.run import run_case
-from workbench.fe.simulate import time_step
-from workbench.fe.torque_codes import compile_law, evaluate_torque
+from workbench.spinweb.fe.case import load_fe_case
+from workbench.spinweb.fe.kernel import HISTORY_COLUMNS, run_loop
+from workbench.spinweb.fe.numpy_step import new_state, numpy_step
+from workbench.spinweb.fe.run import run_case
+from workbench.spinweb.fe.simulate import time_step
+from workbench.spinweb.fe.torque_codes import compile_law, evaluate_torque
 
 CASE = Path(__file__).resolve().parents[1] / "problems" / "cases" / "fe-arms.toml"
 

@@ -20,17 +20,17 @@ import os
 import time
 from pathlib import Path
 
-from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
-from workbench.design.closed_loop import closed_loop_run, fit_closed_loop
-from workbench.design.curve_fit import fit_curve
-from workbench.design.families import family
-from workbench.design.pipeline import reference_from_case
-from workbench.design.robustness import RobustnessOptions, run_robustness
-from workbench.design.uncertainty import draw_samples
 from workbench.laws import Delay
 from workbench.ocp.casefile import read_toml
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb.design.closed_loop import closed_loop_run, fit_closed_loop
+from workbench.spinweb.design.curve_fit import fit_curve
+from workbench.spinweb.design.families import family
+from workbench.spinweb.design.pipeline import reference_from_case
+from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
+from workbench.spinweb.design.uncertainty import draw_samples
+from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 
 CASE = Path(__file__).resolve().parents[1] / "problems" / "cases" / "web-case1.toml"
 

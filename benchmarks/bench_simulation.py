@@ -21,11 +21,11 @@ import statistics
 import time
 from pathlib import Path
 
-from problems.spinweb.cases import load_case
-from problems.spinweb.models import HUB_COILED
-from problems.spinweb.monte_carlo import monte_carlo, sample_cases
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb.cases import load_case
+from workbench.spinweb.models import HUB_COILED
+from workbench.spinweb.monte_carlo import monte_carlo, sample_cases
 
 CASES = Path(__file__).resolve().parents[1] / "problems" / "cases"
 SPREAD = {"web_mass": 0.05, "hub_inertia": 0.05, "omega_0": 0.03, "law.torque_max": 0.2}

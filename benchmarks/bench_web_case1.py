@@ -13,11 +13,11 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from problems.spinweb.ocp_case import load_web_ocp
 from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.solution import MeshIteration
 from workbench.ps.solve import solve
+from workbench.spinweb.ocp_case import load_web_ocp
 
 CASE = Path(__file__).resolve().parents[1] / "problems" / "cases" / "web-case1.toml"
 TARGET_SECONDS = 10.0

@@ -45,7 +45,7 @@ class MainJobResult:
 
 def fitted_law_table(fit: RunRecord) -> dict:
     """The ``[law]`` table of a fitted law (fixed and fitted parameters), for other cases."""
-    from workbench.design.families import family
+    from workbench.spinweb.design.families import family
 
     payload = fit.payload
     law_name = family(payload["law"]).law_name
@@ -54,7 +54,7 @@ def fitted_law_table(fit: RunRecord) -> dict:
 
 def fe_case_with_law(fit: RunRecord) -> dict:
     """``fe-arms.toml`` with its law replaced by the fitted one."""
-    from problems.spinweb.cases import read_case_file
+    from workbench.spinweb.cases import read_case_file
 
     data = dict(read_case_file(FE_CASE))
     data["law"] = fitted_law_table(fit)
@@ -71,7 +71,7 @@ def run_main_job(
     tell: Callable[[str], None] = lambda text: None,
 ) -> MainJobResult:
     """Steps 1–4 of the module docstring; ``tell`` gets one line per step."""
-    from workbench.design.table import table_from_records, write_table
+    from workbench.spinweb.design.table import table_from_records, write_table
 
     reused = 0
 

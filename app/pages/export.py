@@ -1,5 +1,5 @@
 """Export: download the control-law parameter tables of the chosen fit runs (CSV, JSON, LaTeX,
-XLSX), written by the design package's table writers (``workbench.design.table``), the same
+XLSX), written by the design package's table writers (``workbench.spinweb.design.table``), the same
 files ``workbench export`` writes."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from pathlib import Path
 import dash
 from dash import Input, Output, State, callback, dcc, html, no_update
 
-from workbench.design.table import FORMATS, table_from_records, write_table
 from workbench.errors import InputError
+from workbench.spinweb.design.table import FORMATS, table_from_records, write_table
 
 from ..layout import run_options, split_ids, table
 from ..records import load_records, recent_runs

@@ -93,7 +93,7 @@ def _parameter_rows(payload: Mapping[str, Any]) -> list[dict[str, Any]]:
     for name, value in (payload.get("parameters", {}) or {}).items():
         row = {"parameter": name, "value": value, "unit": units.get(name, "")}
         entry = sensitivity.get(name) if isinstance(sensitivity, Mapping) else None
-        if isinstance(entry, Mapping):  # cost profile of workbench.design.sensitivity
+        if isinstance(entry, Mapping):  # cost profile of workbench.spinweb.design.sensitivity
             row["d²J/d(ln θ)²"] = entry.get("d2_cost_d_log2")
             row["dJ/d(ln θ)"] = entry.get("d_cost_d_log")
         elif entry is not None:

@@ -34,9 +34,9 @@ from web_case1 import (
     switch_bounds,
 )
 
-from problems.spinweb.ocp import STATES
 from workbench.mathns import NUMPY
 from workbench.ocp.model import Phase
+from workbench.spinweb.ocp import STATES
 
 TRANSCRIPTIONS = {"radau": dm.Radau, "gauss-lobatto": dm.GaussLobatto}
 #: Samples of the simulated first guess handed to dymos's interpolation.

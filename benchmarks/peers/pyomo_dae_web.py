@@ -29,9 +29,9 @@ from web_case1 import (
     switch_bounds,
 )
 
-from problems.spinweb.ocp import STATES
 from solvers.pyomo_model import pyomo_namespace
 from workbench.ocp.model import Phase
+from workbench.spinweb.ocp import STATES
 
 PYOMO = pyomo_namespace()  # the same namespace as the workbench's own Pyomo backend
 

@@ -12,11 +12,11 @@ import pytest
 from app import casework
 from app.equations import Code, Math, case_equations
 from app.mathml import ELEMENTS, to_mathml
-from problems.spinweb.cases import case_from_dict
-from problems.spinweb.ocp_case import load_web_ocp
 from workbench.errors import InputError
-from workbench.fe.case import fe_section
 from workbench.ocp.casefile import load_case_data
+from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.fe.case import fe_section
+from workbench.spinweb.ocp_case import load_web_ocp
 
 
 def _cli_error(call) -> str:

@@ -14,9 +14,9 @@ from dashboard_seed import SPOOL_LAW, case_data
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
-from problems.spinweb.cases import case_from_dict
-from workbench.design.table import read_table
 from workbench.errors import InputError
+from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.design.table import read_table
 from workbench.store import open_store
 
 

@@ -9,9 +9,9 @@ from batch_helpers import ROOT, TWENTY_POINTS, write_sweep
 from killer import KillWorkerOnce
 from sqlalchemy import text
 
-from problems.spinweb.cases import case_from_dict
 from workbench.batch import load_sweep, run_sweep, sweep_runs
 from workbench.errors import InputError
+from workbench.spinweb.cases import case_from_dict
 from workbench.store import open_store
 
 

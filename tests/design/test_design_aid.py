@@ -3,10 +3,10 @@
 import pandas as pd
 import pytest
 
-from workbench.design.design_aid import recommend_torque
-from workbench.design.families import family
-from workbench.design.robustness import RobustnessReport
-from workbench.design.statistics import wilson_interval
+from workbench.spinweb.design.design_aid import recommend_torque
+from workbench.spinweb.design.families import family
+from workbench.spinweb.design.robustness import RobustnessReport
+from workbench.spinweb.design.statistics import wilson_interval
 
 
 def _report(successes: dict[float, int], runs: int = 100) -> RobustnessReport:

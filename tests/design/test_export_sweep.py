@@ -5,8 +5,8 @@ from typer.testing import CliRunner
 
 from workbench.batch.sweep import load_sweep
 from workbench.cli import app
-from workbench.design.table import read_table
 from workbench.jobs.launch import launch
+from workbench.spinweb.design.table import read_table
 
 SWEEP = """
 command = "fit"

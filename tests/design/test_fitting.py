@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from problems.spinweb.cases import case_from_dict
-from problems.spinweb.parameters import WebParameters
-from workbench.design.closed_loop import ClosedLoopOptions, fit_closed_loop
-from workbench.design.curve_fit import fit_curve, trapezoid_weights
-from workbench.design.families import family
-from workbench.design.least_squares import minimise
-from workbench.design.pipeline import fit_law, nominal_reference
-from workbench.design.reference import from_simulation, spool_rates
 from workbench.errors import InputError
+from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.design.closed_loop import ClosedLoopOptions, fit_closed_loop
+from workbench.spinweb.design.curve_fit import fit_curve, trapezoid_weights
+from workbench.spinweb.design.families import family
+from workbench.spinweb.design.least_squares import minimise
+from workbench.spinweb.design.pipeline import fit_law, nominal_reference
+from workbench.spinweb.design.reference import from_simulation, spool_rates
+from workbench.spinweb.parameters import WebParameters
 
 
 def _worst_error(parameters, truth):

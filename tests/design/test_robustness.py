@@ -5,16 +5,16 @@ import pandas as pd
 import pytest
 from scipy.stats import binomtest
 
-from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
-from workbench.design.robustness import RobustnessOptions, run_robustness
-from workbench.design.sampled_batch import Controller, run_sampled
-from workbench.design.statistics import wilson_interval
-from workbench.design.uncertainty import UncertaintySet, draw_samples
 from workbench.errors import InputError
 from workbench.laws import Delay, make_law
 from workbench.sim.batch import stack_constants
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
+from workbench.spinweb.design.sampled_batch import Controller, run_sampled
+from workbench.spinweb.design.statistics import wilson_interval
+from workbench.spinweb.design.uncertainty import UncertaintySet, draw_samples
+from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 
 SHORT = 30.0  # s: coil-off and the first swings, enough to exercise every part
 

@@ -7,14 +7,14 @@ import pytest
 from typer.testing import CliRunner
 
 from workbench.cli import app
-from workbench.design.pipeline import fit_law, fit_record
-from workbench.design.table import (
+from workbench.errors import InputError
+from workbench.spinweb.design.pipeline import fit_law, fit_record
+from workbench.spinweb.design.table import (
     SCHEMA_VERSION,
     read_table,
     table_from_records,
     write_table,
 )
-from workbench.errors import InputError
 from workbench.store import open_store
 
 

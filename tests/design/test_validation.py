@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from workbench.design.families import family
-from workbench.design.figures import law_comparison_figure
-from workbench.design.validation import validate
 from workbench.laws import make_law
+from workbench.spinweb.design.families import family
+from workbench.spinweb.design.figures import law_comparison_figure
+from workbench.spinweb.design.validation import validate
 
 
 def test_a_law_validated_against_its_own_trajectory(power_reference, truth):

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.fe.kernel import ATTACHED, FREE
-from workbench.fe.material import DENSITY, YOUNGS_MODULUS, CableMaterial
-from workbench.fe.model import FEModel, lumped_masses, rigid_spin_velocities
+from workbench.spinweb.fe.kernel import ATTACHED, FREE
+from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS, CableMaterial
+from workbench.spinweb.fe.model import FEModel, lumped_masses, rigid_spin_velocities
 
 AREA = 1e-5
 

@@ -6,8 +6,13 @@ import numpy as np
 import pytest
 
 from workbench.errors import InputError
-from workbench.fe.folding import coiled_star, complete_star, incomplete_star, star_fold_angle
-from workbench.fe.mesh import square_net
+from workbench.spinweb.fe.folding import (
+    coiled_star,
+    complete_star,
+    incomplete_star,
+    star_fold_angle,
+)
+from workbench.spinweb.fe.mesh import square_net
 
 NET = square_net(100.0, 2.5)
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from workbench.fe.torque_codes import compile_law, evaluate_torque
 from workbench.laws import make_law, wrap_law
+from workbench.spinweb.fe.torque_codes import compile_law, evaluate_torque
 
 OMEGA = np.linspace(-1.5, 2.5, 81)
 TIMES = [0.0, 3.0, 12.5, 40.0]

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from fe_chains import chain_model
 
-from workbench.fe.folding import coiled_star
-from workbench.fe.kernel import bar_forces
-from workbench.fe.mesh import square_net
-from workbench.fe.model import web_model
-from workbench.fe.simulate import simulate
-from workbench.fe.torque_codes import OP_CONSTANT, OP_NONE, CompiledLaw
+from workbench.spinweb.fe.folding import coiled_star
+from workbench.spinweb.fe.kernel import bar_forces
+from workbench.spinweb.fe.mesh import square_net
+from workbench.spinweb.fe.model import web_model
+from workbench.spinweb.fe.simulate import simulate
+from workbench.spinweb.fe.torque_codes import OP_CONSTANT, OP_NONE, CompiledLaw
 
 NO_TORQUE = CompiledLaw.from_ops("none", [(OP_NONE, ())])
 
@@ -140,8 +140,8 @@ def test_numba_loop_equals_numpy_step_through_contact():
     A spinning chain thrown at the hub: its inner nodes hit the surface and stick within the
     compared span (short: the slack–taut switching amplifies round-off differences quickly).
     """
-    from workbench.fe.kernel import CONTACT, FREE
-    from workbench.fe.numpy_step import new_state, numpy_step
+    from workbench.spinweb.fe.kernel import CONTACT, FREE
+    from workbench.spinweb.fe.numpy_step import new_state, numpy_step
 
     model = chain_model(6.4, 9.4, 12, tip_mass=0.5, fix_first=False, omega0=1.0,
                         hub_inertia=2000.0, prestrain=1e-4)  # fmt: skip

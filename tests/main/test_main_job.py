@@ -3,10 +3,10 @@
 import pandas as pd
 import pytest
 
-from workbench.design.table import read_table, table_from_records
 from workbench.jobs.registry import load_job
 from workbench.laws import make_law
 from workbench.main_job import LAWS, fe_case_with_law, fitted_law_table, run_main_job
+from workbench.spinweb.design.table import read_table, table_from_records
 from workbench.store import open_store
 
 

@@ -5,13 +5,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from problems.spinweb.ocp_case import load_web_ocp
-from problems.spinweb.spool_coiled import spool_rhs
-from problems.spinweb.spool_ocp import DEPLOY, SpoolOCPCase
 from workbench.mathns import NUMPY
 from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.numeric import PhaseFunctions
+from workbench.spinweb.ocp_case import load_web_ocp
+from workbench.spinweb.spool_coiled import spool_rhs
+from workbench.spinweb.spool_ocp import DEPLOY, SpoolOCPCase
 
 CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "spool-case.toml"
 

@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from problems.spinweb.ocp_case import load_web_ocp
 from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.transcription import Transcription
+from workbench.spinweb.ocp_case import load_web_ocp
 
 CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "web-case1.toml"
 

@@ -5,15 +5,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from problems.spinweb.models import MODELS, hub_coiled_initial_state
-from problems.spinweb.ocp import COIL_OFF, STRAIGHT
-from problems.spinweb.ocp_case import load_web_ocp, switching_violation
 from workbench.laws import make_law
 from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solve import solve
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb.models import MODELS, hub_coiled_initial_state
+from workbench.spinweb.ocp import COIL_OFF, STRAIGHT
+from workbench.spinweb.ocp_case import load_web_ocp, switching_violation
 
 CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "web-case1.toml"
 

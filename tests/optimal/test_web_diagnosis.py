@@ -5,12 +5,12 @@ from pathlib import Path
 
 import pytest
 
-from problems.spinweb.diagnosis import elastic_solve, momentum_budget
-from problems.spinweb.ocp_case import load_web_ocp
-from problems.spinweb.pipeline import continuation_solve, solve_web_case
 from workbench.mathns import NUMPY
 from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.spinweb.diagnosis import elastic_solve, momentum_budget
+from workbench.spinweb.ocp_case import load_web_ocp
+from workbench.spinweb.pipeline import continuation_solve, solve_web_case
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
 

@@ -6,9 +6,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from problems.spinweb import hub_coiled as hc
-from problems.spinweb.models import hub_coiled_initial_state
-from problems.spinweb.ocp import (
+from workbench.mathns import NUMPY
+from workbench.ps.numeric import PhaseFunctions
+from workbench.spinweb import hub_coiled as hc
+from workbench.spinweb.models import hub_coiled_initial_state
+from workbench.spinweb.ocp import (
     COIL_OFF,
     STRAIGHT,
     OCPSection,
@@ -16,9 +18,7 @@ from problems.spinweb.ocp import (
     guess_simulation,
     web_ocp,
 )
-from problems.spinweb.parameters import WebParameters
-from workbench.mathns import NUMPY
-from workbench.ps.numeric import PhaseFunctions
+from workbench.spinweb.parameters import WebParameters
 
 PARAMS = WebParameters()
 

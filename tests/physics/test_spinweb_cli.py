@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from problems.spinweb.cases import load_case
 from workbench.cli import app
+from workbench.spinweb.cases import load_case
 
 CASES = "problems/cases"
 runner = CliRunner()

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from problems.spinweb import WebParameters
-from problems.spinweb import hub_coiled as hc
-from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
 from workbench.laws import make_law
 from workbench.mathns import NUMPY, casadi_namespace
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb import WebParameters
+from workbench.spinweb import hub_coiled as hc
+from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-12}
 

@@ -5,20 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from problems.spinweb import WebParameters
-from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
 from workbench.errors import InputError
-from workbench.laws import (
-    LAWS,
-    Delay,
-    MKLaw,
-    RateLimit,
-    Saturation,
-    law_from_table,
-    make_law,
-)
+from workbench.laws import LAWS, Delay, RateLimit, Saturation, law_from_table, make_law
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb import WebParameters
+from workbench.spinweb.laws import MKLaw
+from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 
 
 def test_registry_names():

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from problems.spinweb import WebParameters, web_parameters_from_table
-from problems.spinweb.hub_coiled import CLOCKWISE, initial_alpha
-from problems.spinweb.parameters import SOURCES
 from workbench.errors import InputError
 from workbench.mathns import NUMPY
+from workbench.spinweb import WebParameters, web_parameters_from_table
+from workbench.spinweb.hub_coiled import CLOCKWISE, initial_alpha
+from workbench.spinweb.parameters import SOURCES
 
 CASES = Path(__file__).parents[2] / "problems" / "cases"
 

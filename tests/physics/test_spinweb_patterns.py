@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from problems.spinweb import PATTERNS, WebParameters
 from workbench.mathns import NUMPY
+from workbench.spinweb import PATTERNS, WebParameters
 
 
 def _constants(pattern: str):

@@ -6,17 +6,17 @@ import math
 import numpy as np
 import pytest
 
-from problems.spinweb import WebParameters
-from problems.spinweb import hub_coiled as hc
-from problems.spinweb.cases import case_from_dict, load_case
-from problems.spinweb.models import HUB_COILED, SPOOL_COILED, hub_coiled_initial_state
-from problems.spinweb.monte_carlo import monte_carlo, sample_cases
-from problems.spinweb.requirements import least_deploying_torque, requirement_curve
 from workbench.errors import InputError
 from workbench.laws import make_law
 from workbench.mathns import NUMPY
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb import WebParameters
+from workbench.spinweb import hub_coiled as hc
+from workbench.spinweb.cases import case_from_dict, load_case
+from workbench.spinweb.models import HUB_COILED, SPOOL_COILED, hub_coiled_initial_state
+from workbench.spinweb.monte_carlo import monte_carlo, sample_cases
+from workbench.spinweb.torque_requirements import least_deploying_torque, requirement_curve
 
 CASES = "problems/cases"
 

@@ -6,8 +6,8 @@ from pathlib import Path
 
 from typer.testing import CliRunner
 
-from problems.spinweb.cases import load_case
 from workbench.cli import app
+from workbench.spinweb.cases import load_case
 from workbench.store import open_store
 
 ROOT = Path(__file__).resolve().parents[2]

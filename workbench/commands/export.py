@@ -36,7 +36,7 @@ def export_table(
 ):
     """The table of the stored "ok" fit runs: the given run ids and a fit sweep's points, one row
     each (oldest first), or else the newest run per case, law and mode."""
-    from workbench.design.table import table_from_records
+    from workbench.spinweb.design.table import table_from_records
     from workbench.store import open_store
 
     store = open_store(db)
@@ -68,7 +68,7 @@ def export_command(
     db: DbOption = None,
 ) -> None:
     """Write the control-law parameter table (one row per case × law × mode) of stored fits."""
-    from workbench.design.table import FORMATS, write_table
+    from workbench.spinweb.design.table import FORMATS, write_table
 
     try:
         if fmt not in FORMATS:

@@ -14,7 +14,7 @@ from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
 def _parse_settings(items: list[str]) -> dict:
-    from problems.spinweb.cases import parse_value
+    from workbench.spinweb.cases import parse_value
 
     settings = {}
     for item in items:
@@ -48,7 +48,7 @@ def fe_command(
     """Run the FE web of CASE.toml; exit 0 when finished, 1 if it diverged, 2 on bad input.
 
     ``--frames`` and ``--compare`` need the in-memory results, so they always recompute."""
-    from workbench.fe.case import fe_case_data
+    from workbench.spinweb.fe.case import fe_case_data
 
     err = Console(stderr=True)
     try:
@@ -77,11 +77,11 @@ def fe_command(
     why = "0.9 · min L_e/c" + (f", reduced for damping β = {beta:g} s" if beta else "")
     err.print(f"Δt = {record.payload['dt']:.6g} s ({why}), {record.payload['steps']} steps")
     if compare_html is not None:
-        from workbench.fe.compare import comparison_figure
+        from workbench.spinweb.fe.compare import comparison_figure
 
         comparison_figure(launched.objects["comparison"], record.case_name).write_html(compare_html)
     if frames is not None:
-        from workbench.fe.animation import animation_figure
+        from workbench.spinweb.fe.animation import animation_figure
 
         objects = launched.objects
         animation_figure(objects["model"], objects["result"]).write_html(frames)

@@ -21,7 +21,7 @@ def _fit_inputs(target: str, law: str, mode: str, db: str | None):
     options = {"law": law, "mode": mode}
     if target.endswith(".toml"):
         return read_toml(Path(target)), options, target, {}
-    from workbench.design.reference import from_record
+    from workbench.spinweb.design.reference import from_record
     from workbench.store import open_store
 
     store = open_store(db)
@@ -67,8 +67,8 @@ def fit_command(
     force: ForceOption = False,
 ) -> None:
     """Fit LAW to an optimal solution; print its parameters, fit error and validation."""
-    from workbench.design.families import family
-    from workbench.design.pipeline import MODES
+    from workbench.spinweb.design.families import family
+    from workbench.spinweb.design.pipeline import MODES
 
     err = Console(stderr=True)
     try:
@@ -107,7 +107,7 @@ def fit_command(
         "run_id": record.run_id,
     }
     if figure is not None:
-        from workbench.design.figures import law_comparison_figure
+        from workbench.spinweb.design.figures import law_comparison_figure
 
         outcome = launched.objects["outcome"]
         fig = law_comparison_figure(outcome.reference, {law: outcome.validation.run})

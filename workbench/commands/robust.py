@@ -18,7 +18,7 @@ from .fit import number
 
 
 def _parameters(items: list[str]) -> dict[str, float] | None:
-    from problems.spinweb.cases import parse_value
+    from workbench.spinweb.cases import parse_value
 
     if not items:
         return None
@@ -59,8 +59,8 @@ def robust_command(
     force: ForceOption = False,
 ) -> None:
     """Success probability (95 % CI) of LAW under the uncertainty set, and the margin curves."""
-    from workbench.design.families import family
     from workbench.ocp.casefile import read_toml
+    from workbench.spinweb.design.families import family
 
     try:
         family(law)
@@ -100,7 +100,7 @@ def robust_command(
     }
     summary.update(design=payload["design"], message=record.message, run_id=record.run_id)
     if figure is not None:
-        from workbench.design.figures import margin_figure
+        from workbench.spinweb.design.figures import margin_figure
 
         margin_figure({law: launched.objects["report"]}).write_html(figure)
     if as_json:

@@ -14,7 +14,7 @@ from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
 def _parse_settings(items: list[str]) -> dict:
-    from problems.spinweb.cases import parse_value
+    from workbench.spinweb.cases import parse_value
 
     settings = {}
     for item in items:
@@ -42,7 +42,7 @@ def simulate_command(
     force: ForceOption = False,
 ) -> None:
     """Simulate CASE.toml; exit 0 when the run finished, 1 if it diverged, 2 on bad input."""
-    from problems.spinweb.cases import apply_overrides, read_case_file
+    from workbench.spinweb.cases import apply_overrides, read_case_file
 
     err = Console(stderr=True)
     try:

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from workbench.fe.case import FECase, fe_case_from_dict
+from workbench.spinweb.fe.case import FECase, fe_case_from_dict
 from workbench.store import RunRecord
 from workbench.store.keys import json_safe
 
@@ -24,13 +24,13 @@ from .common import case_folder, checked_options, scalar_metrics
 
 OPTIONS = {"compare": False}
 #: Node snapshots stored per FE run (evenly spaced over the run, first and last kept): the
-#: animation's frame count (workbench.fe.animation.animation_figure, max_frames).
+#: animation's frame count (workbench.spinweb.fe.animation.animation_figure, max_frames).
 DEPLOYMENT_FRAMES = 60
 
 
 @dataclass(frozen=True)
 class StoredWeb:
-    """The parts of an :class:`~workbench.fe.model.FEModel` the animation draws."""
+    """The parts of an :class:`~workbench.spinweb.fe.model.FEModel` the animation draws."""
 
     bars: np.ndarray  # (b, 2) node indices
     tip_nodes: np.ndarray
@@ -39,7 +39,7 @@ class StoredWeb:
 
 @dataclass(frozen=True)
 class StoredSnapshots:
-    """The parts of an :class:`~workbench.fe.simulate.FEResult` the animation draws."""
+    """The parts of an :class:`~workbench.spinweb.fe.simulate.FEResult` the animation draws."""
 
     snapshots: np.ndarray  # (frames, n_nodes, 3) float32
     snapshot_times: np.ndarray
@@ -107,7 +107,7 @@ def execute(
     "history" (the FE histories), the deployment (:func:`deployment_frames`) and, with
     ``compare``, "analytical".
     """
-    from workbench.fe.run import run_case
+    from workbench.spinweb.fe.run import run_case
 
     settings = checked_options(options, OPTIONS, "fe")
     loaded = load(case, source)
@@ -125,7 +125,7 @@ def execute(
     trajectories = {"history": result.to_dataframe(), **frames}
     objects: dict[str, Any] = {"case": loaded, "model": model, "result": result}
     if settings["compare"]:
-        from workbench.fe.compare import compare
+        from workbench.spinweb.fe.compare import compare
 
         start = time.perf_counter()
         analytical = loaded.physics.run()

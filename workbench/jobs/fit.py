@@ -4,8 +4,8 @@ Case: a web OCP case (solved here), or a spool physics case (simulated: its traj
 reference).  Options: ``law`` (mk, mk-power, mk-modified, spool), ``mode`` ("curve" or
 "closed-loop"), ``solve_run_id`` (fit to that stored solve run instead of solving; ``db`` names
 the store), and the closed-loop cost settings of
-:class:`~workbench.design.closed_loop.ClosedLoopOptions`.  ``execute`` also takes
-``reference=`` (a :class:`~workbench.design.reference.ReferenceTrajectory` already loaded).
+:class:`~workbench.spinweb.design.closed_loop.ClosedLoopOptions`.  ``execute`` also takes
+``reference=`` (a :class:`~workbench.spinweb.design.reference.ReferenceTrajectory` already loaded).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ OPTIONS = {
 
 def _check_model(case: dict, law: str) -> None:
     """Fail before solving when the law cannot run on the case's model."""
-    from workbench.design.families import family
+    from workbench.spinweb.design.families import family
 
     model = case.get("model", {}).get("kind", "hub-coiled")
     if family(law).model != model:
@@ -40,8 +40,8 @@ def _check_model(case: dict, law: str) -> None:
 
 
 def _reference(case: dict, source: str, settings: dict, timings: dict):
-    from workbench.design.pipeline import reference_from_case
-    from workbench.design.reference import from_record
+    from workbench.spinweb.design.pipeline import reference_from_case
+    from workbench.spinweb.design.reference import from_record
 
     if settings["solve_run_id"]:
         from workbench.store import open_store
@@ -61,8 +61,8 @@ def execute(
     """Fit, validate and build the "fit" record (contracts.md)."""
     from pydantic import ValidationError
 
-    from workbench.design.closed_loop import ClosedLoopOptions
-    from workbench.design.pipeline import fit_law, fit_record
+    from workbench.spinweb.design.closed_loop import ClosedLoopOptions
+    from workbench.spinweb.design.pipeline import fit_law, fit_record
 
     settings = checked_options(options, OPTIONS, "fit")
     try:

@@ -4,8 +4,8 @@ Which law: ``parameters`` (free parameters by name) if given; else a stored fit 
 (``fit_run_id`` in store ``db``); else the case's own [law] when it is a physics case with that
 law; else the web OCP case is solved and the law fitted (``mode``).  Options also take
 ``samples``, ``seed`` and every field of
-:class:`~workbench.design.robustness.RobustnessOptions`, plus ``target`` and ``safety_margin``
-of the design aid.  Payload: law, parameters, success_rate, ci95, reversal_rate, margins
+:class:`~workbench.spinweb.design.robustness.RobustnessOptions`, plus ``target`` and
+``safety_margin`` of the design aid.  Payload: law, parameters, success_rate, ci95, reversal_rate, margins
 {"delay", "scale"}, design (the recommended M̂), uncertainty.
 """
 
@@ -34,8 +34,8 @@ OPTIONS = {
 
 
 def _from_fit_record(run_id: str, db: str | None, key: str):
-    from workbench.design.families import family
-    from workbench.design.reference import from_frames, parameters_of_case
+    from workbench.spinweb.design.families import family
+    from workbench.spinweb.design.reference import from_frames, parameters_of_case
     from workbench.store import open_store
 
     store = open_store(db)
@@ -52,10 +52,10 @@ def _from_fit_record(run_id: str, db: str | None, key: str):
 
 
 def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
-    from problems.spinweb.ocp_case import is_web_ocp
-    from workbench.design.families import family
-    from workbench.design.pipeline import fit_law, nominal_reference, reference_from_case
-    from workbench.design.reference import parameters_of_case
+    from workbench.spinweb.design.families import family
+    from workbench.spinweb.design.pipeline import fit_law, nominal_reference, reference_from_case
+    from workbench.spinweb.design.reference import parameters_of_case
+    from workbench.spinweb.ocp_case import is_web_ocp
 
     key = settings["law"]
     chosen = family(key)
@@ -92,8 +92,8 @@ def execute(
     """Run the Monte-Carlo and the design aid; build the "robust" record (contracts.md)."""
     from pydantic import ValidationError
 
-    from workbench.design.design_aid import recommend_torque
-    from workbench.design.robustness import RobustnessOptions, run_robustness
+    from workbench.spinweb.design.design_aid import recommend_torque
+    from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
 
     settings = checked_options(options, OPTIONS, "robust")
     try:

@@ -1,11 +1,11 @@
-"""The simulate job: a physics case (``problems/spinweb/cases.py``) under its feedback law."""
+"""The simulate job: a physics case (``workbench/spinweb/cases.py``) under its feedback law."""
 
 from __future__ import annotations
 
 import time
 from typing import Any
 
-from problems.spinweb.cases import PhysicsCase, _read_tabulated, case_from_dict
+from workbench.spinweb.cases import PhysicsCase, _read_tabulated, case_from_dict
 from workbench.store import RunRecord
 from workbench.store.keys import json_safe
 

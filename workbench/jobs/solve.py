@@ -34,8 +34,8 @@ class LoadedOCP:
 
 
 def load(case: dict, source: str) -> LoadedOCP:
-    from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
     from workbench.ocp.casefile import load_case_data
+    from workbench.spinweb.ocp_case import is_web_ocp, load_web_ocp
 
     if is_web_ocp(case):
         web_case = load_web_ocp(case, source)

@@ -1,16 +1,20 @@
-"""Feedback laws M(ω, t) with named parameters, wrappers, and a registry by name."""
+"""Feedback laws M(ω, t) with named parameters, wrappers, and a registry by name.
+
+The generic laws and wrappers live here; the MK-type laws are registered by
+:mod:`workbench.spinweb.laws`.
+"""
 
 from .base import FeedbackLaw
-from .laws import (
-    ConstantTorque,
-    MKLaw,
-    MKPowerLaw,
-    ModifiedMKLaw,
-    NoTorque,
-    SpoolHedgepethLaw,
-    TabulatedTorque,
+from .laws import ConstantTorque, NoTorque, TabulatedTorque
+from .registry import (
+    LAWS,
+    WRAPPERS,
+    innermost,
+    law_from_table,
+    make_law,
+    register_law,
+    wrap_law,
 )
-from .registry import LAWS, WRAPPERS, innermost, law_from_table, make_law, wrap_law
 from .wrappers import Delay, RateLimit, Saturation
 
 __all__ = [
@@ -19,16 +23,13 @@ __all__ = [
     "ConstantTorque",
     "Delay",
     "FeedbackLaw",
-    "MKLaw",
-    "MKPowerLaw",
-    "ModifiedMKLaw",
     "NoTorque",
     "RateLimit",
     "Saturation",
-    "SpoolHedgepethLaw",
     "TabulatedTorque",
     "innermost",
     "law_from_table",
     "make_law",
+    "register_law",
     "wrap_law",
 ]

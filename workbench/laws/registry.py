@@ -9,29 +9,20 @@ from typing import Any
 from workbench.errors import InputError
 
 from .base import FeedbackLaw, as_number
-from .laws import (
-    ConstantTorque,
-    MKLaw,
-    MKPowerLaw,
-    ModifiedMKLaw,
-    NoTorque,
-    SpoolHedgepethLaw,
-    TabulatedTorque,
-)
+from .laws import ConstantTorque, NoTorque, TabulatedTorque
 from .wrappers import Delay, RateLimit, Saturation
 
+#: Laws by case-file name; domain packages add theirs with :func:`register_law`.
 LAWS: dict[str, type[FeedbackLaw]] = {
-    cls.name: cls
-    for cls in (
-        NoTorque,
-        ConstantTorque,
-        MKLaw,
-        MKPowerLaw,
-        ModifiedMKLaw,
-        SpoolHedgepethLaw,
-        TabulatedTorque,
-    )
+    cls.name: cls for cls in (NoTorque, ConstantTorque, TabulatedTorque)
 }
+
+
+def register_law(cls: type[FeedbackLaw]) -> type[FeedbackLaw]:
+    """Class decorator: make ``cls`` reachable by its ``name`` in :data:`LAWS`."""
+    LAWS[cls.name] = cls
+    return cls
+
 
 #: Wrapper table names and the keys each accepts (case files: ``[law.saturation]`` etc.).
 WRAPPERS: dict[str, type[FeedbackLaw]] = {cls.name: cls for cls in (Saturation, RateLimit, Delay)}

@@ -1,6 +1,6 @@
 """A hybrid model: regimes (each a pure right-hand side) switched by guard events.
 
-A model (e.g. :mod:`problems.spinweb.models`) declares its regimes once; the simulator only
+A model (e.g. :mod:`workbench.spinweb.models`) declares its regimes once; the simulator only
 integrates the active regime's ``rhs(x, u, p, m)`` and switches at the guards.  Regime
 functions contain no ``if`` on state values, so the optimiser can reuse them phase by phase.
 """

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from workbench.errors import InputError
-from workbench.laws import SpoolHedgepethLaw, innermost
+from workbench.laws import innermost
+from workbench.spinweb.laws import SpoolHedgepethLaw
 from workbench.store import RunRecord
 
 from .closed_loop import ClosedLoopOptions, fit_closed_loop
@@ -37,9 +38,9 @@ def reference_from_case(
     case: Mapping[str, Any], source: str = "case", timings: dict | None = None
 ) -> ReferenceTrajectory:
     """Solve a web or spool OCP case, or simulate a spool physics case, as the reference."""
-    from problems.spinweb.cases import case_from_dict
-    from problems.spinweb.ocp_case import is_web_ocp, load_web_ocp
     from workbench.ps.mesh_solve import SolveOptions
+    from workbench.spinweb.cases import case_from_dict
+    from workbench.spinweb.ocp_case import is_web_ocp, load_web_ocp
 
     started = time.perf_counter()
     name = case.get("case", {}).get("name", "")
@@ -70,9 +71,9 @@ def reference_from_case(
 
 def nominal_reference(law, parameters, case_name: str = "") -> ReferenceTrajectory:
     """The law's own closed loop on the nominal hub-coiled web (0 to t_f) as a reference."""
-    from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
     from workbench.sim.options import SimulationOptions
     from workbench.sim.simulate import simulate
+    from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 
     x0, regime = hub_coiled_initial_state(parameters)
     options = SimulationOptions(t_end=parameters.final_time, max_step=parameters.final_time / 500)

@@ -15,11 +15,11 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
-from workbench.laws import MKLaw
 from workbench.sim.options import SimulationOptions
 from workbench.sim.progress import progress_bar
 from workbench.sim.result import SimulationResult
 from workbench.sim.simulate import simulate
+from workbench.spinweb.laws import MKLaw
 
 from .models import HUB_COILED, hub_coiled_initial_state
 from .parameters import WebParameters

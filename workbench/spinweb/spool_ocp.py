@@ -1,6 +1,6 @@
 """The optimal deployment of spool-coiled arms (thesis §3.2.3, Eqs. 3.32–3.35) as an OCP.
 
-One phase on :func:`~problems.spinweb.spool_coiled.spool_rhs` (the physics model's own
+One phase on :func:`~workbench.spinweb.spool_coiled.spool_rhs` (the physics model's own
 equations): states (ω, φ, φ̇, L, L̇), controls the hub torque 0 ≤ M ≤ M_max and the total spool
 tension 0 ≤ nN ≤ nN_max (a spool can only pull).  The arms pay out from L₀ (at rest relative to
 the hub, φ = φ̇ = L̇ = 0) to L_max, where they arrive at rest: L = L_max, L̇ = 0, φ = 0, φ̇ = 0,

@@ -10,10 +10,10 @@ import numpy as np
 import pandas as pd
 from rich.progress import Progress
 
-from workbench.fe.kernel import HISTORY_COLUMNS, STATUS_DIVERGED, run_loop
-from workbench.fe.material import stable_time_step
-from workbench.fe.model import FEModel
-from workbench.fe.torque_codes import CompiledLaw
+from workbench.spinweb.fe.kernel import HISTORY_COLUMNS, STATUS_DIVERGED, run_loop
+from workbench.spinweb.fe.material import stable_time_step
+from workbench.spinweb.fe.model import FEModel
+from workbench.spinweb.fe.torque_codes import CompiledLaw
 
 
 @dataclass

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.fe.kernel import CONTACT, FREE
+from workbench.spinweb.fe.kernel import CONTACT, FREE
 
 
 def new_state(model) -> dict:

@@ -1,9 +1,9 @@
 """The optimal deployment-control problem of the hub-coiled web (thesis §4.1, paper 3).
 
 Two phases built from the physics model's own regime functions (no second copy of the
-equations): "coil-off" integrates :func:`~problems.spinweb.hub_coiled.coiled_clockwise_rhs`
+equations): "coil-off" integrates :func:`~workbench.spinweb.hub_coiled.coiled_clockwise_rhs`
 from the coiled start until α = −π/2, "straight" integrates
-:func:`~problems.spinweb.hub_coiled.straight_rhs` with α ≥ −π/2 to the fixed (or free) final
+:func:`~workbench.spinweb.hub_coiled.straight_rhs` with α ≥ −π/2 to the fixed (or free) final
 time.  The phases are linked by continuity of (ω, α, α̇) and time at the free switch time; the
 final conditions are α = 0, α̇ = 0, ω = ω_f; ω ≥ ω_min on both phases; 0 ≤ M ≤ M_max.
 Cost (Eq. 3.44): ∫ M² dt (cases 1, 2) or ∫ (M² + w (ω − ω_f)²) dt (case 3).

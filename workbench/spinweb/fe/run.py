@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.fe.case import FECase
-from workbench.fe.simulate import FEResult, simulate, time_step
-from workbench.fe.torque_codes import compile_law
+from workbench.spinweb.fe.case import FECase
+from workbench.spinweb.fe.simulate import FEResult, simulate, time_step
+from workbench.spinweb.fe.torque_codes import compile_law
 
 
 def summarise(result: FEResult) -> dict:

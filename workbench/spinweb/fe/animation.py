@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import plotly.graph_objects as go
 
-from workbench.fe.model import FEModel
-from workbench.fe.simulate import FEResult
+from workbench.spinweb.fe.model import FEModel
+from workbench.spinweb.fe.simulate import FEResult
 
 
 def _segments(xy: np.ndarray, bars: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -29,7 +29,7 @@ class WebParameters(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    pattern: str = Field("star", description="folding pattern name (problems.spinweb.patterns)")
+    pattern: str = Field("star", description="folding pattern name (workbench.spinweb.patterns)")
     side_length: float = Field(100.0, gt=0, description="S, side of the square web [m] (thesis)")
     hub_radius: float = Field(6.3, gt=0, description="r, hub radius [m] (thesis)")
     hub_mass: float = Field(100.0, gt=0, description="m_h, hub mass [kg] (thesis)")

@@ -39,7 +39,7 @@ import math
 import numpy as np
 from numba import njit
 
-from workbench.fe.torque_codes import evaluate_torque
+from workbench.spinweb.fe.torque_codes import evaluate_torque
 
 FREE = 0
 ATTACHED = 1

@@ -9,9 +9,9 @@ Margin curves: the success rate with the delay fixed at each value of ``delay_gr
 M̂ scaled by each value of ``scale_grid``, each over the first ``margin_samples`` samples
 (common random numbers, so the curves are not noisier than needed).
 
-All runs are lanes of :func:`~workbench.design.sampled_batch.run_sampled`, cut into chunks of
-``chunk`` lanes (default: two halves; large chunks keep NumPy's per-step overhead low) and
-spread over a process pool.  The chunks do not depend on the number of workers, and a lane's
+All runs are lanes of :func:`~workbench.spinweb.design.sampled_batch.run_sampled`, cut into
+chunks of ``chunk`` lanes (default: two halves; large chunks keep NumPy's per-step overhead
+low) and spread over a process pool.  The chunks do not depend on the number of workers, and a lane's
 arithmetic does not depend on its chunk, so results are bit-for-bit the same for any
 ``workers`` and any seed repeat.
 """
@@ -29,11 +29,11 @@ import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field
 
-from problems.spinweb.models import HUB_COILED, hub_coiled_initial_state
-from problems.spinweb.parameters import WebParameters
 from workbench.errors import InputError
 from workbench.laws import FeedbackLaw
 from workbench.sim.batch import stack_constants
+from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
+from workbench.spinweb.parameters import WebParameters
 
 from .sampled_batch import Controller, LaneSummary, run_sampled
 from .statistics import wilson_interval

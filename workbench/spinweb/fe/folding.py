@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from workbench.errors import InputError
-from workbench.fe.mesh import SquareNet
+from workbench.spinweb.fe.mesh import SquareNet
 
 #: Star arms of the square web.
 N_ARMS = 4

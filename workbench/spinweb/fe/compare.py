@@ -9,7 +9,7 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from workbench.fe.simulate import FEResult
+from workbench.spinweb.fe.simulate import FEResult
 
 
 @dataclass

@@ -6,10 +6,11 @@ import math
 from typing import Any
 
 from workbench.errors import InputError
-from workbench.laws import FeedbackLaw, SpoolHedgepethLaw, innermost
+from workbench.laws import FeedbackLaw, innermost
 from workbench.mathns import MathNamespace
 from workbench.sim.hybrid import Guard, HybridModel, Regime
 from workbench.sim.scalar_math import SCALAR
+from workbench.spinweb.laws import SpoolHedgepethLaw
 
 from . import hub_coiled as hc
 from . import spool_coiled as sc

@@ -1,4 +1,4 @@
-"""FE case files: a physics case (``problems.spinweb.cases``) plus an ``[fe]`` table.
+"""FE case files: a physics case (``workbench.spinweb.cases``) plus an ``[fe]`` table.
 
 The web, hub, start and law come from the same ``[parameters]`` and ``[law]`` tables the
 analytical model reads, so one file drives both models; ``[fe]`` adds the mesh, material,
@@ -15,12 +15,12 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from problems.spinweb.cases import PhysicsCase, apply_overrides, case_from_dict, read_case_file
 from workbench.errors import InputError
-from workbench.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
-from workbench.fe.material import DENSITY, YOUNGS_MODULUS
-from workbench.fe.mesh import square_net
-from workbench.fe.model import FEModel, web_model
+from workbench.spinweb.cases import PhysicsCase, apply_overrides, case_from_dict, read_case_file
+from workbench.spinweb.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
+from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
+from workbench.spinweb.fe.mesh import square_net
+from workbench.spinweb.fe.model import FEModel, web_model
 
 CORNERS = 4
 

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from problems.spinweb.parameters import WebParameters
 from workbench.errors import InputError
 from workbench.laws import FeedbackLaw, make_law
+from workbench.spinweb.parameters import WebParameters
 
 from .reference import ReferenceTrajectory
 

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from workbench.fe.folding import FoldedWeb
-from workbench.fe.kernel import ATTACHED, FREE, bar_diagnostics
-from workbench.fe.material import CableMaterial, area_for_web_mass
+from workbench.spinweb.fe.folding import FoldedWeb
+from workbench.spinweb.fe.kernel import ATTACHED, FREE, bar_diagnostics
+from workbench.spinweb.fe.material import CableMaterial, area_for_web_mass
 
 
 @dataclass(frozen=True)

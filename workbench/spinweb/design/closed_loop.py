@@ -22,10 +22,10 @@ from collections.abc import Sequence
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from problems.spinweb.models import MODELS
 from workbench.sim.options import SimulationOptions
 from workbench.sim.result import SimulationResult
 from workbench.sim.simulate import simulate
+from workbench.spinweb.models import MODELS
 
 from .families import LawFamily
 from .least_squares import minimise

@@ -13,7 +13,7 @@ Schema (every section optional, unknown keys rejected)::
                   time_constant; a tabulated law may give file = "torque.csv" (columns t, torque)
     [simulation]  SimulationOptions fields (t_end, rtol, stop_on_hub_reversal, ...)
 
-:func:`model_section_from_table` and :func:`~problems.spinweb.parameters.web_parameters_from_table`
+:func:`model_section_from_table` and :func:`~workbench.spinweb.parameters.web_parameters_from_table`
 are reusable by other case formats (the optimal-control cases).
 """
 

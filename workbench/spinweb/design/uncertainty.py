@@ -17,9 +17,9 @@ import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.special import ndtr
 
-from problems.spinweb.monte_carlo import dispersed_parameters, nominal_value
-from problems.spinweb.parameters import WebParameters
 from workbench.errors import InputError
+from workbench.spinweb.monte_carlo import dispersed_parameters, nominal_value
+from workbench.spinweb.parameters import WebParameters
 
 #: Parameters dispersed, in draw order.
 DISPERSED = ("hub_inertia", "web_mass", "corner_mass", "hub_radius", "omega_0")

@@ -17,7 +17,7 @@ class FitResult:
     ``cost`` is the mode's own cost at the returned parameters, ``start_cost`` at the start;
     ``fit_error`` is √cost (a relative RMS error: torque for mode "curve", hub rate and
     terminal state for mode "closed-loop").  ``sensitivity`` maps each parameter to its cost
-    profile at ±1 % (see :mod:`workbench.design.sensitivity`).
+    profile at ±1 % (see :mod:`workbench.spinweb.design.sensitivity`).
     """
 
     status: str

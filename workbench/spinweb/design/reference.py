@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from problems.spinweb.parameters import WebParameters, web_parameters_from_table
 from workbench.errors import InputError
+from workbench.spinweb.parameters import WebParameters, web_parameters_from_table
 
 #: Columns of the "optimal" trajectory of a fit record (contracts.md).
 HUB_STATES = ("omega", "alpha", "alpha_dot")
