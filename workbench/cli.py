@@ -10,9 +10,12 @@ import importlib
 
 import typer
 
+from workbench.commands.exits import EXIT_STATUS_HELP
+
 app = typer.Typer(
     name="workbench",
     help="Design deployment control of spinning space webs and membranes.",
+    epilog=EXIT_STATUS_HELP,
     no_args_is_help=True,
     add_completion=False,
 )

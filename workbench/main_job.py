@@ -20,7 +20,7 @@ from pathlib import Path
 import pandas as pd
 
 import problems
-from workbench.errors import InputError
+from workbench.errors import InputError, StoreError
 from workbench.jobs.launch import launch
 from workbench.store import RunRecord
 
@@ -81,7 +81,7 @@ def run_main_job(
         tell(text)
         launched = launch(kind, case, options, db=db, force=force, **extra)
         if launched.store_error:
-            raise InputError("--db", f"cannot store the {kind} run: {launched.store_error}")
+            raise StoreError("--db", f"cannot store the {kind} run: {launched.store_error}")
         reused += int(launched.reused)
         return launched.record
 

@@ -9,7 +9,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
+from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption
 
 #: Metrics shown in the sweep table when present (all are in --json).
@@ -18,6 +19,7 @@ SHOWN_METRICS = ("objective", "omega_min", "straight_time", "torque_peak", "fit_
 
 def register(app: typer.Typer) -> None:
     @app.command("batch")
+    @exits_on_error
     def batch_command(
         sweep_file: Path = typer.Argument(..., help="sweep file (TOML)"),
         workers: int | None = typer.Option(
@@ -35,18 +37,14 @@ def register(app: typer.Typer) -> None:
         from workbench.batch import load_sweep, run_sweep
         from workbench.store import open_store
 
-        try:
-            if workers is not None and workers < 1:
-                raise InputError("--workers", f"{workers} workers", "give at least 1")
-            sweep = load_sweep(sweep_file)
-            store = open_store(db)
-            report = run_sweep(
-                sweep, store, workers=workers, scheduler=scheduler, force=force,
-                show_progress=not quiet,
-            )  # fmt: skip
-        except InputError as error:
-            typer.echo(f"error: {error}", err=True)
-            raise typer.Exit(2) from None
+        if workers is not None and workers < 1:
+            raise InputError("--workers", f"{workers} workers", "give at least 1")
+        sweep = load_sweep(sweep_file)
+        store = open_store(db)
+        report = run_sweep(
+            sweep, store, workers=workers, scheduler=scheduler, force=force,
+            show_progress=not quiet,
+        )  # fmt: skip
         frame = report.to_dataframe(sweep, store)
         if as_json:
             rows = frame.astype(object).where(frame.notna(), None).to_dict("records")
@@ -66,4 +64,4 @@ def register(app: typer.Typer) -> None:
             f"({report.message}) in {report.wall_seconds:.1f} s; store {store.url}"
         )
         if report.status != "ok":
-            raise typer.Exit(1)
+            raise typer.Exit(ExitStatus.FAILED)

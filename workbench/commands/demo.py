@@ -10,7 +10,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
 from workbench.jobs.launch import DbOption, ForceOption
 from workbench.main_job import MainJobResult, run_main_job
 
@@ -54,6 +54,7 @@ def summary_table(result: MainJobResult) -> Table:
 
 def register(app: typer.Typer) -> None:
     @app.command("demo")
+    @exits_on_error
     def demo_command(
         db: DbOption = None,
         out: Annotated[Path, typer.Option(help="folder for the parameter tables")] = Path("out"),
@@ -63,14 +64,8 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """The main job: solve web case 1, fit the MK laws, validate them, store, export."""
         console = Console(stderr=True)
-        try:
-            with console.status("main job") as status:
-                result = run_main_job(
-                    db, out, mode, fe, force, tell=lambda text: status.update(text)
-                )
-        except InputError as error:
-            typer.echo(f"error: {error}", err=True)
-            raise typer.Exit(2) from None
+        with console.status("main job") as status:
+            result = run_main_job(db, out, mode, fe, force, tell=lambda text: status.update(text))
         output = Console(width=160)
         solve = result.solve
         output.print(

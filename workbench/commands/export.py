@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from workbench.commands.exits import exits_on_error
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption
 
@@ -70,18 +71,12 @@ def export_command(
     """Write the control-law parameter table (one row per case × law × mode) of stored fits."""
     from workbench.spinweb.design.table import FORMATS, write_table
 
-    try:
-        if fmt not in FORMATS:
-            raise InputError(
-                "--format", f"unknown format {fmt!r}", f"use one of {', '.join(FORMATS)}"
-            )
-        table = export_table(db, case, run, sweep)
-        write_table(table, out, fmt)
-    except InputError as error:
-        typer.echo(f"error: {error}", err=True)
-        raise typer.Exit(2) from None
+    if fmt not in FORMATS:
+        raise InputError("--format", f"unknown format {fmt!r}", f"use one of {', '.join(FORMATS)}")
+    table = export_table(db, case, run, sweep)
+    write_table(table, out, fmt)
     typer.echo(f"wrote {len(table)} rows to {out}")
 
 
 def register(app: typer.Typer) -> None:
-    app.command("export")(export_command)
+    app.command("export")(exits_on_error(export_command))

@@ -9,7 +9,8 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
+from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
@@ -51,26 +52,22 @@ def fe_command(
     from workbench.spinweb.fe.case import fe_case_data
 
     err = Console(stderr=True)
-    try:
-        settings = _parse_settings(set_ or [])
-        if t_end is not None:
-            settings["fe.t_end"] = t_end
-        data = fe_case_data(case, law, settings)
-        launched = launch(
-            "fe",
-            data,
-            {"compare": compare_html is not None},
-            db=db,
-            store=not no_store,
-            force=force,
-            source=str(case),
-            need_objects=frames is not None or compare_html is not None,
-            progress=lambda _fraction, text: err.print(text),
-            show_progress=True,
-        )
-    except InputError as error:
-        typer.echo(f"error: {error}", err=True)
-        raise typer.Exit(2) from None
+    settings = _parse_settings(set_ or [])
+    if t_end is not None:
+        settings["fe.t_end"] = t_end
+    data = fe_case_data(case, law, settings)
+    launched = launch(
+        "fe",
+        data,
+        {"compare": compare_html is not None},
+        db=db,
+        store=not no_store,
+        force=force,
+        source=str(case),
+        need_objects=frames is not None or compare_html is not None,
+        progress=lambda _fraction, text: err.print(text),
+        show_progress=True,
+    )
     record = launched.record
     summary = record.payload["summary"]
     beta = summary.get("damping_beta")
@@ -94,8 +91,8 @@ def fe_command(
                 typer.echo(f"{key}: {value:.6g}" if isinstance(value, float) else f"{key}: {value}")
     launched.finish()
     if record.status == "diverged":
-        raise typer.Exit(1)
+        raise typer.Exit(ExitStatus.FAILED)
 
 
 def register(app: typer.Typer) -> None:
-    app.command("fe")(fe_command)
+    app.command("fe")(exits_on_error(fe_command))

@@ -9,7 +9,8 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
+from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
 
@@ -71,26 +72,22 @@ def fit_command(
     from workbench.spinweb.design.pipeline import MODES
 
     err = Console(stderr=True)
-    try:
-        family(law)
-        if mode not in MODES:
-            raise InputError("--mode", f"unknown mode {mode!r}", f"use one of {', '.join(MODES)}")
-        case, options, source, extra = _fit_inputs(target, law, mode, db)
-        with err.status(f"fitting {law} ({mode}) to {source}"):
-            launched = launch(
-                "fit",
-                case,
-                options,
-                db=db,
-                store=not no_store,
-                force=force,
-                source=source,
-                need_objects=figure is not None,
-                **extra,
-            )
-    except InputError as error:
-        typer.echo(f"error: {error}", err=True)
-        raise typer.Exit(2) from None
+    family(law)
+    if mode not in MODES:
+        raise InputError("--mode", f"unknown mode {mode!r}", f"use one of {', '.join(MODES)}")
+    case, options, source, extra = _fit_inputs(target, law, mode, db)
+    with err.status(f"fitting {law} ({mode}) to {source}"):
+        launched = launch(
+            "fit",
+            case,
+            options,
+            db=db,
+            store=not no_store,
+            force=force,
+            source=source,
+            need_objects=figure is not None,
+            **extra,
+        )
     record = launched.record
     payload = record.payload
     summary = {
@@ -118,8 +115,8 @@ def fit_command(
         _print(summary)
     launched.finish()
     if record.status != "ok":
-        raise typer.Exit(1)
+        raise typer.Exit(ExitStatus.FAILED)
 
 
 def register(app: typer.Typer) -> None:
-    app.command("fit")(fit_command)
+    app.command("fit")(exits_on_error(fit_command))

@@ -10,6 +10,7 @@ import typer
 from rich.console import Console
 from rich.progress import Progress
 
+from workbench.commands.exits import exits_on_error
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
@@ -62,36 +63,32 @@ def robust_command(
     from workbench.ocp.casefile import read_toml
     from workbench.spinweb.design.families import family
 
-    try:
-        family(law)
-        if samples < 1:
-            raise InputError("--samples", f"need at least one sample (got {samples})")
-        options = {
-            "law": law,
-            "samples": samples,
-            "seed": seed,
-            "parameters": _parameters(set_ or []),
-            "fit_run_id": fit_run,
-            "db": db if fit_run else None,
-            "robustness": {"margin_samples": margin_samples, "workers": workers},
-        }
-        data = read_toml(case)
-        with Progress(console=Console(stderr=True), transient=True) as bar:
-            task = bar.add_task(f"robustness of {law}", total=1.0)
-            launched = launch(
-                "robust",
-                data,
-                options,
-                db=db,
-                store=not no_store,
-                force=force,
-                source=str(case),
-                need_objects=figure is not None,
-                progress=lambda fraction, text: bar.update(task, completed=fraction),
-            )
-    except InputError as error:
-        typer.echo(f"error: {error}", err=True)
-        raise typer.Exit(2) from None
+    family(law)
+    if samples < 1:
+        raise InputError("--samples", f"need at least one sample (got {samples})")
+    options = {
+        "law": law,
+        "samples": samples,
+        "seed": seed,
+        "parameters": _parameters(set_ or []),
+        "fit_run_id": fit_run,
+        "db": db if fit_run else None,
+        "robustness": {"margin_samples": margin_samples, "workers": workers},
+    }
+    data = read_toml(case)
+    with Progress(console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task(f"robustness of {law}", total=1.0)
+        launched = launch(
+            "robust",
+            data,
+            options,
+            db=db,
+            store=not no_store,
+            force=force,
+            source=str(case),
+            need_objects=figure is not None,
+            progress=lambda fraction, text: bar.update(task, completed=fraction),
+        )
     record = launched.record
     payload = record.payload
     summary = {
@@ -122,4 +119,4 @@ def robust_command(
 
 
 def register(app: typer.Typer) -> None:
-    app.command("robust")(robust_command)
+    app.command("robust")(exits_on_error(robust_command))

@@ -8,6 +8,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from workbench.commands.exits import exits_on_error
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption
 from workbench.store import RUN_KINDS, open_store
@@ -17,6 +18,7 @@ SHOWN_METRICS = ("objective", "omega_min", "torque_peak", "straight_time", "fit_
 
 def register(app: typer.Typer) -> None:
     @app.command("runs")
+    @exits_on_error
     def runs_command(
         kind: str | None = typer.Option(None, "--kind", help=f"one of {', '.join(RUN_KINDS)}"),
         status: str | None = typer.Option(None, "--status", help="e.g. optimal, ok, diverged"),
@@ -26,15 +28,11 @@ def register(app: typer.Typer) -> None:
         db: DbOption = None,
     ) -> None:
         """List stored runs (newest first); `workbench show RUN` prints one."""
-        try:
-            if kind is not None and kind not in RUN_KINDS:
-                raise InputError("--kind", f"unknown kind {kind!r}", f"use {', '.join(RUN_KINDS)}")
-            store = open_store(db)
-            frame = store.query(kind=kind, status=status, case=case, limit=limit or None)
-            total = store.count(kind=kind, status=status, case=case)
-        except InputError as error:
-            typer.echo(f"error: {error}", err=True)
-            raise typer.Exit(2) from None
+        if kind is not None and kind not in RUN_KINDS:
+            raise InputError("--kind", f"unknown kind {kind!r}", f"use {', '.join(RUN_KINDS)}")
+        store = open_store(db)
+        frame = store.query(kind=kind, status=status, case=case, limit=limit or None)
+        total = store.count(kind=kind, status=status, case=case)
         if as_json:
             frame["created"] = frame["created"].map(lambda value: value.isoformat())
             rows = frame.astype(object).where(frame.notna(), None).to_dict(orient="records")

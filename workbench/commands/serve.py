@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import typer
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
 
 
 def register(app: typer.Typer) -> None:
     @app.command("serve")
+    @exits_on_error
     def serve_command(
         host: str = typer.Option("127.0.0.1", help="interface to listen on (localhost default)"),
         port: int = typer.Option(8050, min=1, max=65535, help="TCP port"),
@@ -22,10 +23,6 @@ def register(app: typer.Typer) -> None:
         from app.store_access import get_store
 
         dashboard = create_app(db)
-        try:
-            get_store()  # open (and migrate) the store now: a bad --db fails here, in one line
-        except InputError as error:
-            typer.echo(f"error: {error}", err=True)
-            raise typer.Exit(2) from None
+        get_store()  # open (and migrate) the store now: a bad --db fails here, in one line
         typer.echo(f"workbench dashboard on http://{host}:{port}/", err=True)
         dashboard.run(host=host, port=port, debug=debug)

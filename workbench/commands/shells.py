@@ -9,7 +9,8 @@ import typer
 from rich.console import Console
 from rich.progress import Progress
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
+from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.shells.benchmarks import BENCHMARKS
 from workbench.shells.elements import ELEMENTS
@@ -39,6 +40,7 @@ def register(app: typer.Typer) -> None:
     )
 
     @shells.command("obstacle-course")
+    @exits_on_error
     def obstacle_course(
         elements: list[str] = typer.Option(None, "--elements", help=f"of {', '.join(ELEMENTS)}"),
         benchmarks: list[str] = typer.Option(
@@ -61,34 +63,30 @@ def register(app: typer.Typer) -> None:
         from workbench.jobs.shells import course_result
 
         err = Console(stderr=True)
-        try:
-            chosen = dict(
-                benchmarks=list(_split(benchmarks, BENCHMARKS)),
-                elements=list(_split(elements, ELEMENTS)),
-                densities=list(_densities(densities)),
-                meshes=meshes,
-                fraction=fraction,
-                seed=seed,
-                unstructured=unstructured,
-                workers=workers,
+        chosen = dict(
+            benchmarks=list(_split(benchmarks, BENCHMARKS)),
+            elements=list(_split(elements, ELEMENTS)),
+            densities=list(_densities(densities)),
+            meshes=meshes,
+            fraction=fraction,
+            seed=seed,
+            unstructured=unstructured,
+            workers=workers,
+        )
+        steps = len(chosen["benchmarks"]) * len(chosen["densities"])
+        with Progress(console=err, transient=True) as progress:
+            task = progress.add_task("obstacle course", total=steps)
+            launched = launch(
+                "shells",
+                {},
+                chosen,
+                db=db,
+                store=not no_store,
+                force=force,
+                progress=lambda fraction, text: progress.update(
+                    task, completed=fraction * steps, description=text
+                ),
             )
-            steps = len(chosen["benchmarks"]) * len(chosen["densities"])
-            with Progress(console=err, transient=True) as progress:
-                task = progress.add_task("obstacle course", total=steps)
-                launched = launch(
-                    "shells",
-                    {},
-                    chosen,
-                    db=db,
-                    store=not no_store,
-                    force=force,
-                    progress=lambda fraction, text: progress.update(
-                        task, completed=fraction * steps, description=text
-                    ),
-                )
-        except InputError as error:
-            err.print(f"error: {error}")
-            raise typer.Exit(2) from None
         result = course_result(launched.record)
         if as_json:
             typer.echo(json.dumps(launched.record.payload["records"], indent=1))
@@ -108,6 +106,6 @@ def register(app: typer.Typer) -> None:
             err.print(f"figure written to {plot}")
         launched.finish()
         if result.status != "ok":
-            raise typer.Exit(1)
+            raise typer.Exit(ExitStatus.FAILED)
 
     app.add_typer(shells, name="shells")

@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from workbench.commands.exits import exits_on_error
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption
 from workbench.store import RunRecord, open_store
@@ -43,6 +44,7 @@ def record_summary(record: RunRecord) -> dict:
 
 def register(app: typer.Typer) -> None:
     @app.command("show")
+    @exits_on_error
     def show_command(
         run: str = typer.Argument(..., help="run id (or a unique prefix, 4+ characters)"),
         as_json: bool = typer.Option(False, "--json", help="print the run as one JSON object"),
@@ -52,13 +54,9 @@ def register(app: typer.Typer) -> None:
         db: DbOption = None,
     ) -> None:
         """Print one stored run: inputs, status, metrics, timings and trajectories."""
-        try:
-            record = open_store(db).load(run)
-            if csv_dir is not None and not csv_dir.is_dir():
-                raise InputError("--csv-dir", f"{csv_dir} is not a folder", "create it first")
-        except InputError as error:
-            typer.echo(f"error: {error}", err=True)
-            raise typer.Exit(2) from None
+        record = open_store(db).load(run)
+        if csv_dir is not None and not csv_dir.is_dir():
+            raise InputError("--csv-dir", f"{csv_dir} is not a folder", "create it first")
         if csv_dir is not None:
             for name, frame in record.trajectories.items():
                 frame.to_csv(csv_dir / f"{name}.csv", index=False)

@@ -9,7 +9,8 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
+from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
@@ -45,19 +46,15 @@ def simulate_command(
     from workbench.spinweb.cases import apply_overrides, read_case_file
 
     err = Console(stderr=True)
-    try:
-        settings = _parse_settings(set_ or [])
-        if t_end is not None:
-            settings["simulation.t_end"] = t_end
-        data = apply_overrides(read_case_file(case), law, settings)
-        law_name = data.get("law", {}).get("name", "none")
-        with err.status(f"simulating {case.name} with law {law_name!r}"):
-            launched = launch(
-                "simulate", data, {}, db=db, store=not no_store, force=force, source=str(case)
-            )
-    except InputError as error:
-        typer.echo(f"error: {error}", err=True)
-        raise typer.Exit(2) from None
+    settings = _parse_settings(set_ or [])
+    if t_end is not None:
+        settings["simulation.t_end"] = t_end
+    data = apply_overrides(read_case_file(case), law, settings)
+    law_name = data.get("law", {}).get("name", "none")
+    with err.status(f"simulating {case.name} with law {law_name!r}"):
+        launched = launch(
+            "simulate", data, {}, db=db, store=not no_store, force=force, source=str(case)
+        )
     record = launched.record
     if csv is not None:
         frame = record.trajectories["simulation"]
@@ -77,8 +74,8 @@ def simulate_command(
             typer.echo(f"  t = {event['t']:10.4f} s  {event['kind']:13s} {event['detail']}")
     launched.finish()
     if record.status == "diverged":
-        raise typer.Exit(1)
+        raise typer.Exit(ExitStatus.FAILED)
 
 
 def register(app: typer.Typer) -> None:
-    app.command("simulate")(simulate_command)
+    app.command("simulate")(exits_on_error(simulate_command))

@@ -12,12 +12,14 @@ import typer
 from rich.console import Console
 
 from solvers import BACKENDS
-from workbench.errors import InputError
+from workbench.commands.exits import exits_on_error
+from workbench.errors import ExitStatus
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.ps.figures import solution_figure
 from workbench.ps.solution import MeshIteration
 
-EXIT_CODES = {"optimal": 0, "infeasible": 1, "not_converged": 1, "error": 1}
+#: Exit status by solve status (any other status, e.g. infeasible or not_converged: FAILED).
+EXIT_STATUSES = {"optimal": ExitStatus.OK}
 
 
 @contextmanager
@@ -36,6 +38,7 @@ def stdout_to_stderr():
 
 def register(app: typer.Typer) -> None:
     @app.command("solve")
+    @exits_on_error
     def solve_command(
         case: Path = typer.Argument(..., help="TOML case file"),
         solver: str = typer.Option("ipopt", help=f"NLP backend: {', '.join(BACKENDS)}"),
@@ -63,22 +66,18 @@ def register(app: typer.Typer) -> None:
                 f"objective {item.objective:.10g}, error {item.max_error:.2e}"
             )
 
-        try:
-            with stdout_to_stderr():
-                launched = launch(
-                    "solve",
-                    case,
-                    {"solver": solver, "tol": tol, "refine": refine},
-                    db=db,
-                    store=not no_store,
-                    force=force,
-                    need_objects=plot is not None,
-                    verbose=not quiet,
-                    mesh_report=report,
-                )
-        except InputError as error:
-            typer.echo(f"error: {error}", err=True)
-            raise typer.Exit(2) from None
+        with stdout_to_stderr():
+            launched = launch(
+                "solve",
+                case,
+                {"solver": solver, "tol": tol, "refine": refine},
+                db=db,
+                store=not no_store,
+                force=force,
+                need_objects=plot is not None,
+                verbose=not quiet,
+                mesh_report=report,
+            )
         record = launched.record
         summary = record.payload["summary"]
         metrics = {"objective": float("nan"), "max_defect": float("nan"), **record.metrics}
@@ -104,4 +103,4 @@ def register(app: typer.Typer) -> None:
                     f"{phase['segments']} segments, {phase['nodes']} nodes"
                 )
         launched.finish()
-        raise typer.Exit(EXIT_CODES.get(record.status, 1))
+        raise typer.Exit(EXIT_STATUSES.get(record.status, ExitStatus.FAILED))

@@ -13,7 +13,7 @@ from typing import Annotated, Any
 
 import typer
 
-from workbench.errors import InputError
+from workbench.errors import ExitStatus, InputError
 from workbench.store import RunRecord, StoreError, open_store, run_key
 
 from .registry import execute_job, job_inputs
@@ -52,10 +52,10 @@ class Launched:
         return f"run id: {self.record.run_id}"
 
     def finish(self) -> None:
-        """Print the run line on stderr; exit 2 when the store could not be written."""
+        """Print the run line on stderr; exit 3 when the store could not be written."""
         typer.echo(self.run_line(), err=True)
         if self.store_error:
-            raise typer.Exit(2)
+            raise typer.Exit(ExitStatus.SYSTEM_FAILURE)
 
 
 def launch(

@@ -18,7 +18,7 @@ from sqlalchemy.dialects.postgresql import insert as postgresql_insert
 from sqlalchemy.dialects.sqlite import insert as sqlite_insert
 from sqlalchemy.exc import DBAPIError
 
-from workbench.errors import InputError
+from workbench.errors import InputError, StoreError
 
 from .engine import READ_ONLY, connect_engine, first_line, make_url_text
 from .frames import FORMAT, frame_to_parquet, parquet_to_frame
@@ -37,10 +37,6 @@ ORDER_COLUMNS = {
     "run_id": RunRow.id,
 }
 DISK_FULL = ("disk is full", "no space left", "could not extend file", "disk full")
-
-
-class StoreError(InputError):
-    """The store could not be written or read; nothing stored before was changed."""
 
 
 def _write_error(error: DBAPIError, url: str) -> StoreError:
