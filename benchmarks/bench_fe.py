@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from workbench.spinweb.fe.case import load_fe_case
-from workbench.spinweb.fe.kernel import HISTORY_COLUMNS, run_loop
+from workbench.spinweb.fe.kernel import HISTORY_COLUMNS, Hub, LoopState, Recording, Web, run_loop
 from workbench.spinweb.fe.numpy_step import new_state, numpy_step
 from workbench.spinweb.fe.run import run_case
 from workbench.spinweb.fe.simulate import time_step
@@ -24,19 +24,14 @@ CASE = Path(__file__).resolve().parents[1] / "problems" / "cases" / "fe-arms.tom
 
 def numba_rate(model, law, dt: float, steps: int) -> tuple[float, np.ndarray]:
     """Element updates per second of :func:`run_loop` (compiled beforehand), final positions."""
-    s = new_state(model)
-    x = s["x"]
+    state = LoopState.initial(model)
     history = np.zeros((steps // 1000 + 2, len(HISTORY_COLUMNS)))
-    snapshots = np.zeros((1, model.n_nodes, 3))
-    args = (s["x_prev"], s["v"], model.mass, s["kind"], s["hub_xy"], s["taut"], s["debt"],
-            model.bars, model.rest_length, model.material.axial_stiffness, model.damping_beta,
-            model.hub_inertia, model.hub_radius)  # fmt: skip
+    record = Recording(1000, history, 10**12, np.zeros((1, model.n_nodes, 3)), np.inf)
+    web, hub, program = Web.of(model), Hub(float(model.omega0), 0.0, 0.0), law.for_run()
     start = time.perf_counter()
-    run_loop(x, *args, model.omega0, 0.0, 0, 0.0, dt, steps, False, law.program,
-             law.params, law.new_memory(), model.tip_nodes, 1000, history, 10**12, snapshots,
-             np.inf)  # fmt: skip
+    run_loop(web, state, hub, program, record, 0, dt, steps, False)
     wall = time.perf_counter() - start
-    return model.n_bars * steps / wall, x
+    return model.n_bars * steps / wall, state.x
 
 
 def numpy_rate(model, law, dt: float, steps: int) -> tuple[float, np.ndarray]:

@@ -35,11 +35,12 @@ momentum H = J_tot ω + Σ_free m (x × v)_z changes by exactly Δt·M per step.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from workbench.spinweb.fe.torque_codes import evaluate_torque
+from workbench.spinweb.fe.torque_codes import TorqueProgram, evaluate_torque
 
 FREE = 0
 ATTACHED = 1
@@ -64,6 +65,102 @@ HISTORY_COLUMNS = (
     "contact_nodes",
     "switches",
 )
+H_TIME = HISTORY_COLUMNS.index("t")
+H_OMEGA = HISTORY_COLUMNS.index("omega")
+H_TORQUE = HISTORY_COLUMNS.index("torque")
+H_KINETIC = HISTORY_COLUMNS.index("kinetic_energy")
+H_STRAIN = HISTORY_COLUMNS.index("strain_energy")
+H_MOMENTUM = HISTORY_COLUMNS.index("angular_momentum")
+H_IMPULSE = HISTORY_COLUMNS.index("torque_impulse")
+H_MAX_TENSION = HISTORY_COLUMNS.index("max_tension")
+H_SLACK = HISTORY_COLUMNS.index("slack_fraction")
+H_TIP_RADIUS = HISTORY_COLUMNS.index("tip_radius")
+H_CONTACT = HISTORY_COLUMNS.index("contact_nodes")
+H_SWITCHES = HISTORY_COLUMNS.index("switches")
+
+#: Columns of the step-5 data of one switched bar (:func:`switch_geometry` writes them,
+#: :func:`switch_impulses` reads them): τ_e + debt, the axis u at t_n, hub arm ρ, inverse mass s.
+SWITCH_COLUMNS = ("tau", "axis_x", "axis_y", "axis_z", "arm", "inverse_mass")
+S_TAU = SWITCH_COLUMNS.index("tau")
+S_AXIS_X = SWITCH_COLUMNS.index("axis_x")  # u_x, u_y, u_z in consecutive columns
+S_AXIS_Y = SWITCH_COLUMNS.index("axis_y")
+S_AXIS_Z = SWITCH_COLUMNS.index("axis_z")
+S_ARM = SWITCH_COLUMNS.index("arm")
+S_INVERSE_MASS = SWITCH_COLUMNS.index("inverse_mass")
+
+
+class Web(NamedTuple):
+    """What a run does not change: node masses, bars (end nodes, rest lengths, EA, stiffness
+    damping β), the hub (inertia J without nodes, radius; 0: no contact) and the tip nodes."""
+
+    mass: np.ndarray
+    bars: np.ndarray
+    rest_length: np.ndarray
+    axial_stiffness: float
+    damping_beta: float
+    hub_inertia: float
+    hub_radius: float
+    tip_nodes: np.ndarray
+
+    @classmethod
+    def of(cls, model) -> Web:
+        """The constant data of a :class:`~workbench.spinweb.fe.model.FEModel`."""
+        return cls(
+            model.mass,
+            model.bars,
+            model.rest_length,
+            float(model.material.axial_stiffness),
+            float(model.damping_beta),
+            float(model.hub_inertia),
+            float(model.hub_radius),
+            model.tip_nodes,
+        )
+
+
+class LoopState(NamedTuple):
+    """The arrays a run advances in place: x_n, x_{n−1}, half-step velocities, node kinds,
+    hub-frame coordinates X, and per bar whether it was taut and its energy debt (step 5)."""
+
+    x: np.ndarray
+    x_prev: np.ndarray
+    v: np.ndarray
+    kind: np.ndarray
+    hub_xy: np.ndarray
+    taut: np.ndarray
+    debt: np.ndarray
+
+    @classmethod
+    def initial(cls, model) -> LoopState:
+        """The state at t = 0 of a :class:`~workbench.spinweb.fe.model.FEModel` (copies)."""
+        return cls(
+            model.positions.copy(),
+            model.positions.copy(),
+            model.velocities.copy(),
+            model.kind.copy(),
+            np.ascontiguousarray(model.positions[:, :2].copy()),
+            np.zeros(model.n_bars, dtype=np.bool_),  # set by the first force evaluation
+            np.zeros(model.n_bars),
+        )
+
+
+class Hub(NamedTuple):
+    """The scalars a run carries from chunk to chunk: ω, ψ and the torque impulse ∫M dt."""
+
+    omega: float
+    psi: float
+    impulse: float
+
+
+class Recording(NamedTuple):
+    """Where a run writes: a history row every ``history_every`` steps (:data:`HISTORY_COLUMNS`),
+    a snapshot of x every ``snapshot_every``; kinetic + strain energy above ``energy_bound``
+    stops it as diverged."""
+
+    history_every: int
+    history: np.ndarray
+    snapshot_every: int
+    snapshots: np.ndarray
+    energy_bound: float
 
 
 @njit(cache=True)
@@ -176,17 +273,17 @@ def _elastic_bar(d, l0, axial_stiffness):
 
 
 @njit(cache=True)
-def switch_geometry(
-    x, x_prev, mass, kind, bars, rest_length, axial_stiffness, debt, switched, count, inertia,
-    data,
-):  # fmt: skip
+def switch_geometry(web, state, switched, count, inertia, data):
     """Step 5, first part, from x_{n−1} and x_n only: for each bar that changed between slack and
-    taut over the last step, ``data[q]`` = (τ_e + debt, axis u at t_n, hub arm ρ, inverse mass s).
+    taut over the last step, row ``data[q]`` of :data:`SWITCH_COLUMNS` = (τ_e + debt, axis u at
+    t_n, hub arm ρ, inverse mass s).
 
     τ_e = ΔU − ½ (N u|_{n−1} + N u|_n)·Δd is the bar's energy error of the step; s is the pair's
     inverse mass along u: 1/m of free ends, u_z²/m of the axial freedom of contact nodes and
     ρ²/J_tot of the hub, ρ = (x_j × u)_z − (x_i × u)_z over the hub-fixed ends (0 if both are).
     """
+    x, x_prev, kind, debt = state.x, state.x_prev, state.kind, state.debt
+    bars, rest_length, mass = web.bars, web.rest_length, web.mass
     d_prev = np.empty(3)
     d = np.empty(3)
     for q in range(count):
@@ -196,29 +293,29 @@ def switch_geometry(
         for a in range(3):
             d_prev[a] = x_prev[j, a] - x_prev[i, a]
             d[a] = x[j, a] - x[i, a]
-        _, scale_prev, energy_prev = _elastic_bar(d_prev, rest_length[e], axial_stiffness)
-        length, scale, energy = _elastic_bar(d, rest_length[e], axial_stiffness)
+        _, scale_prev, energy_prev = _elastic_bar(d_prev, rest_length[e], web.axial_stiffness)
+        length, scale, energy = _elastic_bar(d, rest_length[e], web.axial_stiffness)
         work = 0.0
         for a in range(3):
             work += 0.5 * (scale_prev * d_prev[a] + scale * d[a]) * (d[a] - d_prev[a])
-        data[q, 0] = energy - energy_prev - work + debt[e]
+        data[q, S_TAU] = energy - energy_prev - work + debt[e]
         debt[e] = 0.0
         length = max(length, 1e-300)  # coincident ends have no axis: u = 0
         for a in range(3):
-            data[q, 1 + a] = d[a] / length
+            data[q, S_AXIS_X + a] = d[a] / length
         arm = 0.0
         s = 0.0
         for node, sign in ((i, -1.0), (j, 1.0)):
             if kind[node] == FREE:
                 s += 1.0 / mass[node]
             else:
-                arm += sign * (x[node, 0] * data[q, 2] - x[node, 1] * data[q, 1])
+                arm += sign * (x[node, 0] * data[q, S_AXIS_Y] - x[node, 1] * data[q, S_AXIS_X])
                 if kind[node] == CONTACT:
-                    s += data[q, 3] ** 2 / mass[node]
+                    s += data[q, S_AXIS_Z] ** 2 / mass[node]
         if kind[i] != FREE and kind[j] != FREE:
             arm = 0.0  # both ends ride the rigid hub: only axial freedoms can move
-        data[q, 4] = arm
-        data[q, 5] = s + arm * arm / inertia
+        data[q, S_ARM] = arm
+        data[q, S_INVERSE_MASS] = s + arm * arm / inertia
 
 
 @njit(cache=True)
@@ -247,9 +344,7 @@ def kick_and_drift(x, x_prev, v, f, mass, kind, omega, psi, total_torque, inerti
 
 
 @njit(cache=True)
-def switch_impulses(
-    x, v, f, mass, kind, bars, switched, count, data, debt, omega, psi, total_torque, inertia, dt
-):
+def switch_impulses(web, state, f, switched, count, data, omega, psi, total_torque, inertia, dt):
     """Step 5, second part: the central impulse J along u of each switched bar with
     J w + J² s/2 = −τ (module docstring), applied to v, ω and (times Δt) to x_{n+1}, ψ.
 
@@ -258,38 +353,42 @@ def switch_impulses(
     impulses before it.  If τ exceeds the pair's normal kinetic energy w²/(2s), that is taken and
     the rest kept in ``debt[e]``, to be taken at the bar's next switch.  Returns (ω, ψ).
     """
+    x, v, kind, debt = state.x, state.v, state.kind, state.debt
+    bars, mass = web.bars, web.mass
     half = 0.5 * dt
     for q in range(count):
-        tau, s = data[q, 0], data[q, 5]
+        tau, s = data[q, S_TAU], data[q, S_INVERSE_MASS]
         if tau == 0.0 or s == 0.0:
             continue
         e = switched[q]
         i = bars[e, 0]
         j = bars[e, 1]
-        w = (omega - half * total_torque / inertia) * data[q, 4]
+        w = (omega - half * total_torque / inertia) * data[q, S_ARM]
         for node, sign in ((i, -1.0), (j, 1.0)):
             if kind[node] == FREE:
                 for a in range(3):
-                    w += sign * (v[node, a] - half * f[node, a] / mass[node]) * data[q, 1 + a]
+                    w += (
+                        sign * (v[node, a] - half * f[node, a] / mass[node]) * data[q, S_AXIS_X + a]
+                    )
             elif kind[node] == CONTACT:
-                w += sign * (v[node, 2] - half * f[node, 2] / mass[node]) * data[q, 3]
+                w += sign * (v[node, 2] - half * f[node, 2] / mass[node]) * data[q, S_AXIS_Z]
         discriminant = w * w - 2.0 * s * tau
         if discriminant >= 0.0:
             impulse = -2.0 * tau / (w + math.copysign(math.sqrt(discriminant), w))
         else:  # take all of the pair's normal kinetic energy now, the rest at the next switch
             impulse = -w / s
             debt[e] = tau - 0.5 * w * w / s
-        spin = impulse * data[q, 4] / inertia
+        spin = impulse * data[q, S_ARM] / inertia
         omega += spin
         psi += dt * spin
         for node, sign in ((i, -1.0), (j, 1.0)):
             if kind[node] == FREE:
                 for a in range(3):
-                    change = sign * impulse * data[q, 1 + a] / mass[node]
+                    change = sign * impulse * data[q, S_AXIS_X + a] / mass[node]
                     v[node, a] += change
                     x[node, a] += dt * change
             elif kind[node] == CONTACT:
-                change = sign * impulse * data[q, 3] / mass[node]
+                change = sign * impulse * data[q, S_AXIS_Z] / mass[node]
                 v[node, 2] += change
                 x[node, 2] += dt * change
     return omega, psi
@@ -338,49 +437,56 @@ def momentum_and_energy(x, v, f, mass, kind, omega, total_torque, inertia, dt):
 
 
 @njit(cache=True)
-def run_loop(
-    x,
-    x_prev,
-    v,
-    mass,
-    kind,
-    hub_xy,
-    taut,
-    debt,
-    bars,
-    rest_length,
-    axial_stiffness,
-    damping_beta,
-    hub_inertia,
-    hub_radius,
-    omega,
-    psi,
-    step0,
-    impulse,
-    dt,
-    n_steps,
-    record_end,
-    program,
-    params,
-    memory,
-    tip_nodes,
-    history_every,
-    history,
-    snapshot_every,
-    snapshots,
-    energy_bound,
-):
-    """Integrate n_steps; fills history rows and snapshots in place.
+def _tip_radius(x, tip_nodes):
+    """Mean in-plane radius of the tip nodes (0 without any)."""
+    total = 0.0
+    for q in range(tip_nodes.shape[0]):
+        total += math.sqrt(x[tip_nodes[q], 0] ** 2 + x[tip_nodes[q], 1] ** 2)
+    return total / max(1, tip_nodes.shape[0])
+
+
+@njit(cache=True)
+def _count_contact(kind):
+    """Number of nodes stuck to the hub surface."""
+    contact = 0
+    for i in range(kind.shape[0]):
+        contact += kind[i] == CONTACT
+    return contact
+
+
+@njit(cache=True)
+def _copy_state(state, law):
+    """Copies of what the end-state evaluation would change (the run stops after it)."""
+    copied = LoopState(
+        state.x.copy(),
+        state.x_prev.copy(),
+        state.v.copy(),
+        state.kind.copy(),
+        state.hub_xy,
+        state.taut.copy(),
+        state.debt.copy(),
+    )
+    return copied, TorqueProgram(law.program, law.params, law.memory.copy())
+
+
+@njit(cache=True)
+def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end):
+    """Integrate n_steps of the :class:`Web` from ``state`` (:class:`LoopState`, advanced in
+    place), ``hub`` (:class:`Hub`) under ``law`` (:class:`TorqueProgram`); fills the
+    :class:`Recording`'s history rows and snapshots in place.
 
     Steps are numbered globally from ``step0`` (t = step·Δt) so a run can be split into chunks
     (x_prev, taut and debt carry the previous step between chunks); the state after the last step is
-    recorded only with ``record_end``, on copies.  Returns (status, steps done, ω, ψ, ∫M dt,
+    recorded only with ``record_end``, on copies.  Returns (status, steps done, :class:`Hub`,
     history rows written, snapshots written).
     """
-    f = np.zeros_like(x)
-    switched = np.empty(bars.shape[0], dtype=np.int64)
-    data = np.empty((bars.shape[0], 6))
-    radius2 = hub_radius * hub_radius
+    omega, psi, impulse = hub.omega, hub.psi, hub.impulse
+    history, snapshots = record.history, record.snapshots
+    n_bars = web.bars.shape[0]
+    f = np.zeros_like(state.x)
+    switched = np.empty(n_bars, dtype=np.int64)
+    data = np.empty((n_bars, len(SWITCH_COLUMNS)))
+    radius2 = web.hub_radius * web.hub_radius
     rows = 0
     frames = 0
     status = STATUS_OK
@@ -392,67 +498,66 @@ def run_loop(
         end = local == n_steps
         if end and not record_end:
             break
-        _place_hub_nodes(x, v, hub_xy, kind, psi, omega)
-        if step % snapshot_every == 0 and frames < snapshots.shape[0]:
-            snapshots[frames, :, :] = x
+        _place_hub_nodes(state.x, state.v, state.hub_xy, state.kind, psi, omega)
+        if step % record.snapshot_every == 0 and frames < snapshots.shape[0]:
+            snapshots[frames, :, :] = state.x
             frames += 1
         if end:  # the end state: one more force evaluation and kick, on copies
-            x, x_prev, v, kind = x.copy(), x_prev.copy(), v.copy(), kind.copy()
-            taut, debt, memory = taut.copy(), debt.copy(), memory.copy()
-        torque = evaluate_torque(program, params, memory, omega, t, dt)
+            state, law = _copy_state(state, law)
+        x, x_prev, v, kind = state.x, state.x_prev, state.v, state.kind
+        torque = evaluate_torque(law.program, law.params, law.memory, omega, t, dt)
         count = bar_forces(
-            x, v, bars, rest_length, axial_stiffness, damping_beta, f, taut, switched
-        )
+            x, v, web.bars, web.rest_length, web.axial_stiffness, web.damping_beta, f,
+            state.taut, switched,
+        )  # fmt: skip
         switches += count
-        total_torque, inertia = hub_torque(x, v, f, mass, kind, hub_xy, hub_inertia, omega, torque)
+        total_torque, inertia = hub_torque(
+            x, v, f, web.mass, kind, state.hub_xy, web.hub_inertia, omega, torque
+        )
         correct = step > 0 and count > 0
         if correct:
-            switch_geometry(
-                x, x_prev, mass, kind, bars, rest_length, axial_stiffness, debt, switched, count,
-                inertia, data,
-            )  # fmt: skip
+            switch_geometry(web, state, switched, count, inertia, data)
         kick_dt = 0.5 * dt if step == 0 else dt  # v_{1/2} = v_0 + Δt/2 a_0 starts the leapfrog
         omega, psi = kick_and_drift(
-            x, x_prev, v, f, mass, kind, omega, psi, total_torque, inertia, kick_dt, dt
+            x, x_prev, v, f, web.mass, kind, omega, psi, total_torque, inertia, kick_dt, dt
         )
         if correct:
             omega, psi = switch_impulses(
-                x, v, f, mass, kind, bars, switched, count, data, debt, omega, psi, total_torque,
-                inertia, dt,
-            )  # fmt: skip
-        if step % history_every == 0 and rows < history.shape[0]:  # t_n: x_n is now in x_prev
-            omega_n, moment, kinetic = momentum_and_energy(
-                x_prev, v, f, mass, kind, omega, total_torque, inertia, dt
+                web, state, f, switched, count, data, omega, psi, total_torque, inertia, dt
             )
-            strain, largest, slack = bar_diagnostics(x_prev, bars, rest_length, axial_stiffness)
-            tip = 0.0
-            for q in range(tip_nodes.shape[0]):
-                tip += math.sqrt(x_prev[tip_nodes[q], 0] ** 2 + x_prev[tip_nodes[q], 1] ** 2)
-            contact = 0
-            for i in range(kind.shape[0]):
-                contact += kind[i] == CONTACT
+        if step % record.history_every == 0 and rows < history.shape[0]:  # x_n is now in x_prev
+            omega_n, moment, kinetic = momentum_and_energy(
+                x_prev, v, f, web.mass, kind, omega, total_torque, inertia, dt
+            )
+            strain, largest, slack = bar_diagnostics(
+                x_prev, web.bars, web.rest_length, web.axial_stiffness
+            )
             row = history[rows]
-            row[0] = t
-            row[1] = omega_n
-            row[2] = torque
-            row[3] = kinetic
-            row[4] = strain
-            row[5] = moment
-            row[6] = impulse + (kick_dt - 0.5 * dt) * torque  # trapezoidal ∫M dt to t_n
-            row[7] = largest
-            row[8] = slack
-            row[9] = tip / max(1, tip_nodes.shape[0])
-            row[10] = contact
-            row[11] = switches
+            row[H_TIME] = t
+            row[H_OMEGA] = omega_n
+            row[H_TORQUE] = torque
+            row[H_KINETIC] = kinetic
+            row[H_STRAIN] = strain
+            row[H_MOMENTUM] = moment
+            row[H_IMPULSE] = impulse + (kick_dt - 0.5 * dt) * torque  # trapezoidal ∫M dt to t_n
+            row[H_MAX_TENSION] = largest
+            row[H_SLACK] = slack
+            row[H_TIP_RADIUS] = _tip_radius(x_prev, web.tip_nodes)
+            row[H_CONTACT] = _count_contact(kind)
+            row[H_SWITCHES] = switches
             switches = 0
             rows += 1
             total = kinetic + strain
-            if not math.isfinite(total) or total > energy_bound or not math.isfinite(omega_n):
+            if (
+                not math.isfinite(total)
+                or total > record.energy_bound
+                or not math.isfinite(omega_n)
+            ):
                 status = STATUS_DIVERGED
                 break
         if end:
             break
         impulse += kick_dt * torque
         if radius2 > 0.0:
-            omega = stick(x, v, mass, kind, hub_xy, inertia, omega, psi, radius2)
-    return status, local, omega, psi, impulse, rows, frames
+            omega = stick(x, v, web.mass, kind, state.hub_xy, inertia, omega, psi, radius2)
+    return status, local, Hub(omega, psi, impulse), rows, frames

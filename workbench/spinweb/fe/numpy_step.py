@@ -10,22 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.spinweb.fe.kernel import CONTACT, FREE
+from workbench.spinweb.fe.kernel import CONTACT, FREE, LoopState
 
 
 def new_state(model) -> dict:
-    """The loop state at t = 0: positions, velocities, kinds, hub frame, switch bookkeeping."""
-    return {
-        "x": model.positions.copy(),
-        "x_prev": model.positions.copy(),
-        "v": model.velocities.copy(),
-        "kind": model.kind.copy(),
-        "hub_xy": np.ascontiguousarray(model.positions[:, :2]),
-        "taut": np.zeros(model.n_bars, dtype=bool),
-        "debt": np.zeros(model.n_bars),
-        "omega": model.omega0,
-        "psi": 0.0,
-    }
+    """The loop state at t = 0: the arrays of :class:`~.kernel.LoopState`, ω and ψ."""
+    return {**LoopState.initial(model)._asdict(), "omega": model.omega0, "psi": 0.0}
 
 
 def _elastic(d, rest_length, axial_stiffness):

@@ -10,7 +10,15 @@ import numpy as np
 import pandas as pd
 from rich.progress import Progress
 
-from workbench.spinweb.fe.kernel import HISTORY_COLUMNS, STATUS_DIVERGED, run_loop
+from workbench.spinweb.fe.kernel import (
+    HISTORY_COLUMNS,
+    STATUS_DIVERGED,
+    Hub,
+    LoopState,
+    Recording,
+    Web,
+    run_loop,
+)
 from workbench.spinweb.fe.material import stable_time_step
 from workbench.spinweb.fe.model import FEModel
 from workbench.spinweb.fe.torque_codes import CompiledLaw
@@ -67,18 +75,13 @@ def simulate(
     dt = time_step(model) if dt is None else dt
     n_steps = max(1, math.ceil(t_end / dt - 1e-9))
     snapshot_every = snapshot_every or max(1, n_steps // max(1, max_snapshots - 1))
-    x = model.positions.copy()
-    x_prev = x.copy()
-    v = model.velocities.copy()
-    kind = model.kind.copy()
-    taut = np.zeros(model.n_bars, dtype=np.bool_)  # set by the first force evaluation
-    debt = np.zeros(model.n_bars)
-    hub_xy = np.ascontiguousarray(model.positions[:, :2].copy())
+    web = Web.of(model)
+    loop = LoopState.initial(model)
     history = np.full((n_steps // history_every + 2, len(HISTORY_COLUMNS)), np.nan)
     snapshots = np.zeros((n_steps // snapshot_every + 2, model.n_nodes, 3))
-    memory = law.new_memory()
+    program = law.for_run()
     bound = energy_growth_bound * (model.initial_energy() + law.work_bound(model.omega0, t_end))
-    omega, psi, impulse = model.omega0, 0.0, 0.0
+    hub = Hub(float(model.omega0), 0.0, 0.0)
     rows = frames = done = 0
     status = 0
     per_chunk = max(1, math.ceil(n_steps / chunks))
@@ -88,13 +91,12 @@ def simulate(
         while True:
             count = min(per_chunk, n_steps - done)
             last = done + count >= n_steps
-            status, taken, omega, psi, impulse, r, fr = run_loop(
-                x, x_prev, v, model.mass, kind, hub_xy, taut, debt, model.bars, model.rest_length,
-                model.material.axial_stiffness, model.damping_beta, model.hub_inertia,
-                model.hub_radius, omega, psi, done, impulse, dt, count, last, law.program,
-                law.params, memory, model.tip_nodes, history_every, history[rows:],
-                snapshot_every, snapshots[frames:], bound,
-            )  # fmt: skip
+            record = Recording(
+                history_every, history[rows:], snapshot_every, snapshots[frames:], bound
+            )
+            status, taken, hub, r, fr = run_loop(
+                web, loop, hub, program, record, done, dt, count, last
+            )
             rows += r
             frames += fr
             done += taken
@@ -117,7 +119,7 @@ def simulate(
         history=frame,
         snapshots=snapshots[:frames].astype(np.float32),
         snapshot_times=np.arange(frames) * snapshot_every * dt,
-        final_positions=x,
-        final_velocities=v,
-        final_kind=kind,
+        final_positions=loop.x,
+        final_velocities=loop.v,
+        final_kind=loop.kind,
     )

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -97,6 +98,15 @@ def evaluate_torque(program, params, memory, omega, t, dt):
     return torque
 
 
+class TorqueProgram(NamedTuple):
+    """What the time loop reads of a compiled law: its program, parameters and the run's memory
+    (the arguments of :func:`evaluate_torque`)."""
+
+    program: np.ndarray
+    params: np.ndarray
+    memory: np.ndarray
+
+
 @dataclass(frozen=True)
 class CompiledLaw:
     """A law as (opcode, offset) rows + parameters for :func:`evaluate_torque`."""
@@ -125,6 +135,10 @@ class CompiledLaw:
     def new_memory(self) -> np.ndarray:
         """Fresh mutable state for one run."""
         return np.zeros(max(1, self.memory_size))
+
+    def for_run(self) -> TorqueProgram:
+        """The program with fresh memory, for :func:`~workbench.spinweb.fe.kernel.run_loop`."""
+        return TorqueProgram(self.program, self.params, self.new_memory())
 
     def torque(self, omega: float, t: float, dt: float = 1e-3) -> float:
         """The compiled torque at (ω, t) with fresh memory (checks against ``law.torque``)."""
