@@ -20,7 +20,7 @@ from numba import njit
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from workbench.shells import bending
-from workbench.shells.elements import check_element
+from workbench.shells.elements import shell_element
 from workbench.shells.geometry import (
     CLAMPED,
     SYMMETRY,
@@ -74,19 +74,6 @@ def stack(problem: ShellProblem, nodes_batch: np.ndarray) -> StackedMesh:
         n_elements=n_elements,
         n_edges=n_edges,
     )
-
-
-def curvature_matrix(element: str, geometry: ElementGeometry, edge_codes: np.ndarray):
-    """The 3 x 3 hinge-to-curvature matrix of an RF element (see :mod:`bending`)."""
-    if element == "phaal-calladine":
-        return bending.phaal_calladine_matrix(geometry)
-    if element == "sabourin-brunet":
-        return bending.sabourin_brunet_matrix(geometry)
-    if element == "onate-cervera":
-        return bending.onate_cervera_matrix(geometry)
-    if element == "guo":
-        return bending.guo_matrix(geometry)
-    return bending.hybrid_matrix(geometry, np.any(edge_codes != 0, axis=1))
 
 
 def morley_operator(geometry: ElementGeometry, stacked: StackedMesh) -> np.ndarray:
@@ -294,7 +281,7 @@ class ShellBatch:
         self.vertex_dofs = (3 * topo.triangles[..., None] + np.arange(3)).reshape(-1, 9)
         patch = np.concatenate([topo.triangles, topo.opposite], axis=1)
         self.patch_dofs = (3 * patch[..., None] + np.arange(3)).reshape(-1, 18)
-        self._patterns: dict[tuple[str, bool], SparsePattern] = {}
+        self._patterns: dict[tuple[bool, bool], SparsePattern] = {}
         self.hinge  # noqa: B018 - built here so that setup_seconds covers the shared geometry
         self.setup_seconds = time.perf_counter() - started
 
@@ -306,7 +293,8 @@ class ShellBatch:
         """Element DOFs ``(E0, n)``, constrained mask and block size of one member."""
         s = self.stacked
         n_translations = 3 * s.n_nodes
-        if element == "morley":
+        rotation_free = shell_element(element).rotation_free
+        if not rotation_free:
             topo = self.problem.mesh.topology
             dofs = np.concatenate([self.vertex_dofs, n_translations + topo.edge_id], axis=1)
             size = n_translations + s.n_edges
@@ -314,7 +302,7 @@ class ShellBatch:
             dofs, size = self.patch_dofs, n_translations
         fixed = np.zeros(size, dtype=bool)
         fixed[self.problem.fixed_translations()] = True
-        if element == "morley":
+        if not rotation_free:
             codes = self.problem.edge_codes()
             mirrored = (codes == CLAMPED) | (codes == SYMMETRY)
             fixed[n_translations + self.problem.mesh.topology.edge_id[mirrored]] = True
@@ -323,11 +311,12 @@ class ShellBatch:
     def strain_operators(self, element: str) -> tuple[np.ndarray, np.ndarray]:
         """Membrane and curvature operators ``(E, 3, n)`` on the element DOFs."""
         n_elem = len(self.stacked.triangles)
-        if element == "morley":
+        spec = shell_element(element)
+        if not spec.rotation_free:
             curvature = morley_operator(self.geometry, self.stacked)
             membrane = np.concatenate([self.membrane, np.zeros((n_elem, 3, 3))], axis=2)
         else:
-            matrix = curvature_matrix(element, self.geometry, self.stacked.edge_codes)
+            matrix = spec.curvature_matrix(self.geometry, self.stacked.edge_codes)
             curvature = np.matmul(matrix, self.hinge)
             membrane = np.concatenate([self.membrane, np.zeros((n_elem, 3, 9))], axis=2)
         return membrane, curvature
@@ -336,11 +325,11 @@ class ShellBatch:
         """Assembled stiffness (CSC) with constrained DOFs dropped, or all DOFs kept, plus the
         operators: ``(matrix, membrane, curvature, dofs, fixed, size, rank)``; free DOF ``i``
         of member ``m`` is row ``m n_free + rank[i]``."""
-        check_element(element)
+        rotation_free = shell_element(element).rotation_free
         dofs, fixed, size = self.member_layout(element)
         if not constrained:
             fixed = np.zeros_like(fixed)
-        family = ("morley" if element == "morley" else "rotation-free", constrained)
+        family = (rotation_free, constrained)
         if family not in self._patterns:
             self._patterns[family] = sparse_pattern(dofs, fixed, self.stacked.members)
         pattern = self._patterns[family]

@@ -101,10 +101,3 @@ def phaal_calladine_matrix(geometry: ElementGeometry) -> np.ndarray:
     s_d, h_d = geometry.s_d[..., None], geometry.h_d[..., None]
     hinge_of_quadratics = (c - (1 - s_c) * a - s_c * b) / h_c + (d - (1 - s_d) * a - s_d * b) / h_d
     return np.linalg.inv(hinge_of_quadratics)
-
-
-def hybrid_matrix(geometry: ElementGeometry, boundary_element: np.ndarray) -> np.ndarray:
-    """Paper 4's proposal: Phaal--Calladine inside, Sabourin--Brunet on boundary elements."""
-    inside = phaal_calladine_matrix(geometry)
-    edge = sabourin_brunet_matrix(geometry)
-    return np.where(boundary_element[:, None, None], edge, inside)

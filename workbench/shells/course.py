@@ -20,7 +20,7 @@ import pandas as pd
 from workbench.errors import InputError
 from workbench.shells.assembly import ShellBatch
 from workbench.shells.benchmarks import BENCHMARKS
-from workbench.shells.elements import ELEMENTS, check_element
+from workbench.shells.elements import ELEMENTS, shell_element
 from workbench.shells.mesh import perturbed_parameters
 
 CHUNK_ELEMENTS = 60_000
@@ -76,7 +76,7 @@ def _check(benchmarks, elements, densities, meshes):
                 "--benchmarks", f"unknown benchmark {name!r}", f"use {', '.join(BENCHMARKS)}"
             )
     for name in elements:
-        check_element(name)
+        shell_element(name)
     if not densities or any(int(n) < 2 or int(n) % 2 for n in densities):
         raise InputError("--densities", f"{densities} must be even integers >= 2", "use 4,8,16")
     if meshes < 0:
