@@ -1,0 +1,299 @@
+"""Design a law to the requirements: the closed-loop OCP, confirmed by an event simulation.
+
+:func:`design_law` chooses the free parameters of an MK-type family (Eqs. 4.1–4.3) that minimise
+∫M² dt (``effort``) or ∫(M − M*(t))² dt (``closeness`` to the optimal torque history), both
+divided by the optimum's J* = ∫M*² dt, subject to every requirement on the closed loop
+(:mod:`.law_ocp`).  The LGL solution is then re-simulated by the event simulator at rtol 1e-10
+and judged against the untightened requirements; a design that misses by the collocation error
+is redesigned with the requirements tightened tenfold more (``backoff``).
+
+When no parameters of the family meet the requirements, the elastic problem (every
+requirement's slack free, Σ s_r / scale_r minimised) says which requirements bind and by how
+much together; each binding requirement is then minimised alone (the others free) for the
+smallest violation it can reach, and the closest law is judged like a design.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel, ConfigDict, Field
+
+from workbench.ps.mesh_solve import SolveOptions
+from workbench.ps.solution import Solution
+from workbench.ps.solve import solve
+from workbench.sim.result import SimulationResult
+from workbench.spinweb.requirements import (
+    Requirements,
+    Verdicts,
+    evaluate,
+    trajectory_of_simulation,
+)
+
+from .closed_loop import closed_loop_run
+from .families import LawFamily, family
+from .law_ocp import ClosedLoopOCP
+from .reference import ReferenceTrajectory
+
+Progress = Callable[[float, str], None] | None
+Objective = Literal["effort", "closeness"]
+
+
+class DesignOptions(BaseModel):
+    """How a design is solved and confirmed."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    objective: Objective = "effort"
+    backoff: float = Field(1e-3, gt=0, lt=0.5, description="first tightening of the limits")
+    rounds: int = Field(3, ge=1, le=6, description="tightenings tried (tenfold each)")
+    confirm_rtol: float = Field(1e-10, gt=0, lt=1e-3, description="event-simulation rtol")
+    mesh_tol: float = Field(1e-6, gt=0, lt=1e-2, description="LGL mesh error tolerance")
+    max_mesh_iterations: int = Field(8, ge=1, le=30)
+
+
+@dataclass
+class Binding:
+    """A requirement the family cannot meet together with the others."""
+
+    requirement: str
+    together: float  # its violation at the elastic optimum, in the requirement's unit
+    alone: float  # the least violation it reaches when every other requirement is free
+
+    def to_dict(self) -> dict[str, float | str]:
+        return dataclasses.asdict(self)
+
+
+@dataclass
+class DesignResult:
+    """A designed law: parameters, pass/fail verdicts of its confirming run, and evidence."""
+
+    law: str
+    objective: str
+    parameters: dict[str, float]
+    fixed: dict[str, float]
+    units: dict[str, str]
+    verdicts: Verdicts
+    run: SimulationResult
+    effort_ratio: float
+    closeness: float
+    ocp_status: str
+    backoff: float
+    bindings: list[Binding] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def status(self) -> str:
+        return self.verdicts.status
+
+    @property
+    def success(self) -> bool:
+        return self.verdicts.passed
+
+    @property
+    def message(self) -> str:
+        text = f"{self.law} designed for {self.objective} (OCP {self.ocp_status}): "
+        text += self.verdicts.message
+        if self.bindings:
+            text += "; no parameters meet the requirements, binding: " + ", ".join(
+                f"{b.requirement} (misses by {b.together:.3g} with the others met, by "
+                f"{b.alone:.3g} with them free)"
+                for b in self.bindings
+            )
+        return text
+
+    def summary(self) -> dict[str, Any]:
+        """What ``workbench design --json`` prints (the ``fit --json`` keys plus verdicts)."""
+        return {
+            "law": self.law,
+            "parameters": self.parameters,
+            "fixed": self.fixed,
+            "units": self.units,
+            "status": self.status,
+            "message": self.message,
+            "verdicts": self.verdicts.summary(),
+            "objective": self.objective,
+            "effort_ratio": self.effort_ratio,
+            "closeness": self.closeness,
+            "ocp_status": self.ocp_status,
+            "backoff": self.backoff,
+            "bindings": [b.to_dict() for b in self.bindings],
+        }
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per requirement of the confirming run."""
+        return self.verdicts.to_dataframe()
+
+
+def _tell(progress: Progress, fraction: float, text: str) -> None:
+    if progress is not None:
+        progress(fraction, text)
+
+
+def torque_measures(run: SimulationResult, reference: ReferenceTrajectory, tf: float):
+    """(∫M² dt / J*, ∫(M − M*)² dt / J*) of ``run`` over [t₀, t_f]."""
+    keep = np.concatenate([[True], np.diff(run.t) > 0]) & (run.t <= tf)
+    t, torque = run.t[keep], run.torque[keep]
+    scale = max(reference.torque_squared_integral, 1e-300)
+    gap = torque - np.interp(t, reference.t, reference.torque)
+    return float(np.trapezoid(torque**2, t) / scale), float(np.trapezoid(gap**2, t) / scale)
+
+
+class Designer:
+    """Designs one family on one reference for one requirement set (see module doc)."""
+
+    def __init__(
+        self,
+        law: str,
+        reference: ReferenceTrajectory,
+        req: Requirements,
+        options: DesignOptions | None = None,
+    ) -> None:
+        self.family: LawFamily = family(law)
+        self.reference, self.req = reference, req
+        self.options = options or DesignOptions()
+        self.solve_options = SolveOptions(
+            mesh_tol=self.options.mesh_tol,
+            max_mesh_iterations=self.options.max_mesh_iterations,
+        )
+
+    # -- pieces ----------------------------------------------------------------------------------
+    def ocp(self, req: Requirements) -> ClosedLoopOCP:
+        reference = self.reference
+        return ClosedLoopOCP(
+            self.family,
+            reference.parameters,
+            req,
+            reference.torque_squared_integral,
+            (reference.t, reference.torque),
+        )
+
+    def start(self) -> tuple[dict[str, float], SimulationResult]:
+        """The family's nominal start (peak optimal torque), raised until the arms straighten."""
+        theta = np.asarray(self.family.start(self.reference), dtype=float)
+        theta[0] = min(theta[0], 0.5 * self.req.torque_max)
+        window_start = self.req.final_time * (1 - self.req.residual_window)
+        for _ in range(6):
+            run = self.simulate(theta, rtol=1e-8)
+            if run.straight_time is not None and run.straight_time < window_start:
+                break
+            theta[0] = min(2 * theta[0], self.req.torque_max)
+        return dict(zip(self.family.names, map(float, theta), strict=True)), run
+
+    def simulate(self, theta, rtol: float) -> SimulationResult:
+        law = self.family.build(list(theta), self.reference)
+        return closed_loop_run(law, self.reference, t_end=self.req.final_time, rtol=rtol)
+
+    def theta(self, solution: Solution) -> dict[str, float]:
+        return {name: float(solution.parameters[name]) for name in self.family.names}
+
+    def solve(
+        self,
+        ocp: ClosedLoopOCP,
+        objective: str,
+        start: tuple[dict[str, float], SimulationResult],
+        previous: Solution | None,
+        slack_weights: dict[str, float] | None = None,
+        refine: bool = True,
+    ) -> Solution:
+        """Solve the closed-loop OCP (``slack_weights``: see :meth:`ClosedLoopOCP.problem`)."""
+        problem = ocp.problem(objective, slack_weights)
+        ocp.apply_guess(problem, *start)
+        options = dataclasses.replace(self.solve_options, refine=refine)
+        return solve(problem, options, previous=previous)
+
+    def judged(self, theta: dict[str, float], ocp_status: str, backoff: float) -> DesignResult:
+        """Confirm ``theta`` by an event simulation at the tight tolerance and judge it."""
+        run = self.simulate(list(theta.values()), rtol=self.options.confirm_rtol)
+        verdicts = evaluate(trajectory_of_simulation(run), self.req)
+        effort, closeness = torque_measures(run, self.reference, self.req.final_time)
+        return DesignResult(
+            law=self.family.key,
+            objective=self.options.objective,
+            parameters=theta,
+            fixed=self.family.fixed(self.reference),
+            units=self.family.units(),
+            verdicts=verdicts,
+            run=run,
+            effort_ratio=effort,
+            closeness=closeness,
+            ocp_status=ocp_status,
+            backoff=backoff,
+        )
+
+    # -- the design ------------------------------------------------------------------------------
+    def design(self, progress: Progress = None) -> DesignResult:
+        """Design, confirm, and tighten until the confirming run passes (module doc)."""
+        timings: dict[str, float] = {}
+        started = time.perf_counter()
+        _tell(progress, 0.05, f"{self.family.key}: simulated start")
+        start = self.start()
+        previous: Solution | None = None
+        result: DesignResult | None = None
+        share = self.options.backoff
+        for round_ in range(self.options.rounds):
+            _tell(
+                progress,
+                0.1 + 0.6 * round_ / self.options.rounds,
+                f"closed-loop OCP, back-off {share:g}",
+            )
+            solution = self.solve(
+                self.ocp(self.req.tightened(share)), self.options.objective, start, previous
+            )
+            if not solution.success:
+                break
+            previous = solution
+            result = self.judged(self.theta(solution), solution.status, share)
+            if result.success:
+                break
+            share *= 10
+        timings["design"] = time.perf_counter() - started
+        if result is None or not result.success:
+            _tell(progress, 0.8, "no design meets the requirements: elastic diagnosis")
+            started = time.perf_counter()
+            result = self.diagnose(start, result)
+            timings["diagnosis"] = time.perf_counter() - started
+        result.timings = timings
+        _tell(progress, 1.0, result.status)
+        return result
+
+    def diagnose(
+        self, start: tuple[dict[str, float], SimulationResult], last: DesignResult | None
+    ) -> DesignResult:
+        """The elastic problem: which requirements bind, together and alone (module doc)."""
+        ocp = self.ocp(self.req)
+        weights = dict.fromkeys(ocp.slacks, 1.0)
+        together = self.solve(ocp, "elastic", start, None, weights, refine=False)
+        if not together.success:
+            if last is not None:
+                return last
+            return self.judged(start[0], f"elastic {together.status}", 0.0)
+        slacks = {name: together.parameters[s.symbol.name] for name, s in ocp.slacks.items()}
+        binding = [name for name, s in ocp.slacks.items() if slacks[name] > 1e-6 * s.scale]
+        bindings = []
+        for name in binding:
+            alone_weights = dict.fromkeys(ocp.slacks, 1e-6) | {name: 1.0}
+            alone = self.solve(ocp, "elastic", start, together, alone_weights, refine=False)
+            reached = alone.parameters[ocp.slacks[name].symbol.name]
+            bindings.append(Binding(name, slacks[name], reached if alone.success else math.nan))
+        result = self.judged(self.theta(together), "infeasible", 0.0)
+        result.bindings = bindings
+        return result
+
+
+def design_law(
+    reference: ReferenceTrajectory,
+    law: str,
+    req: Requirements,
+    options: DesignOptions | None = None,
+    progress: Progress = None,
+) -> DesignResult:
+    """Design the family ``law`` on ``reference`` to ``req`` (module doc)."""
+    return Designer(law, reference, req, options).design(progress)
