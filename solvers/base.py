@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from solvers.algebra import Walk
+
 #: Result statuses shared by all backends.
 STATUSES = ("optimal", "infeasible", "not_converged", "error")
 
@@ -33,9 +35,9 @@ class NLP:
     z0: np.ndarray
     lam_g0: np.ndarray | None = None
     lam_z0: np.ndarray | None = None
-    #: The transcription that built this NLP, for backends that rebuild the same NLP in their own
-    #: modelling language (Pyomo): it holds the problem, meshes, scaling and row/column orderings.
-    source: Any = None
+    #: The walk that built f and g, for backends that rebuild the same NLP in their own modelling
+    #: language (Pyomo): its blocks in any :class:`~solvers.algebra.ExpressionAlgebra`, g's order.
+    walk: Walk | None = None
 
 
 @dataclass

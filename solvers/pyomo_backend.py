@@ -1,8 +1,8 @@
 """Pyomo backend: the LGL transcription as a Pyomo model, solved by Pyomo's cyipopt interface.
 
-The model is rebuilt from ``nlp.source`` (the :class:`~workbench.ps.transcription.Transcription`)
-with :mod:`solvers.pyomo_model`, so it is an independent second implementation of the same NLP
-from the same model code.  PyNumero evaluates it through the AMPL Solver Library (its compiled
+The model is built by running the NLP's walk (``nlp.walk``) in Pyomo with
+:mod:`solvers.pyomo_model`, so it is a second modelling stack for the same NLP from the same
+model code.  PyNumero evaluates it through the AMPL Solver Library (its compiled
 ``pynumero_ASL`` library, built against Debian's ``libamplsolver-dev`` by ``make setup``) and
 hands it to IPOPT through cyipopt.  The result is in the transcription's ordering: z scaled,
 ``lam_g`` in the row order of the CasADi g (IPOPT's sign), so costates decode as for the
@@ -43,14 +43,14 @@ class PyomoCyIpopt(Backend):
         reason = self.unavailable_reason()
         if reason:
             return self.unavailable_result(nlp, reason)
-        if nlp.source is None:
-            return self.unavailable_result(nlp, "the NLP carries no transcription to rebuild")
+        if nlp.walk is None:
+            return self.unavailable_result(nlp, "the NLP carries no walk to build it in Pyomo")
         import pyomo.environ as pyo
 
         from solvers.pyomo_model import build_model
 
         start = time.perf_counter()
-        built = build_model(nlp.source, nlp.z0)
+        built = build_model(nlp, nlp.z0)
         model = built.model
         model.dual = pyo.Suffix(direction=pyo.Suffix.IMPORT)
         model.ipopt_zL_out = pyo.Suffix(direction=pyo.Suffix.IMPORT)

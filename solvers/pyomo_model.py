@@ -1,30 +1,29 @@
-"""The LGL transcription rewritten as a Pyomo model, from the same model code.
+"""The NLP's walk written in Pyomo: the same blocks as the CasADi NLP, from the same model code.
 
 :func:`pyomo_namespace` is the math namespace of :mod:`workbench.mathns` for Pyomo: a phase's
 dynamics (expression trees or a model vector field ``f(env, m)``), path constraints, Lagrange,
-Mayer and boundary expressions evaluate with it to Pyomo expressions, one node at a time (every
-model expression is elementwise, so a scalar evaluation per node is the same function as the
-CasADi row evaluation).  :func:`build_model` lays out the same NLP as
-:class:`~workbench.ps.transcription.Transcription` (thesis Eqs. 3.56–3.59, scaled decision
-vector z, value = shift + scale · z): one Pyomo variable per entry of z and one constraint per
-row of g, in the transcription's ordering, so primal values and multipliers map back one to one.
+Mayer and boundary expressions evaluate with it to Pyomo expressions, one node at a time.
+:func:`build_model` runs the NLP's walk (:attr:`solvers.base.NLP.walk`) in :class:`PyomoAlgebra`:
+one Pyomo variable per entry of the scaled decision vector z and one constraint per row of g, in
+the NLP's ordering, so primal values and multipliers map back one to one.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
 import numpy as np
 import pyomo.environ as pyo
+import scipy.sparse as sp
 from pyomo.core.expr.numvalue import is_potentially_variable
 
+from solvers.algebra import ModelFunction
+from solvers.base import NLP
 from workbench.mathns import MathNamespace
-from workbench.ocp.expr import endpoint_key
-from workbench.ocp.model import PhaseTime
-from workbench.ps.transcription import PhaseLayout, Transcription
 
 
 def _numeric(*args: Any) -> bool:
@@ -105,138 +104,109 @@ class PyomoNLPModel:
         return None if row in self.skipped_rows else self.model.g[row]
 
 
-class _Builder:
-    """Evaluates a transcription's expressions node by node into Pyomo rows of g."""
+def _objects(shape: tuple[int, ...], entry) -> np.ndarray:
+    """An object array of Pyomo expressions, ``entry(*index)`` at each index."""
+    table = np.empty(shape, dtype=object)
+    for index in np.ndindex(shape):
+        table[index] = entry(*index)
+    return table
 
-    def __init__(self, tr: Transcription, model: pyo.ConcreteModel):
-        self.tr, self.m, self.model = tr, pyomo_namespace(), model
-        self.value = [
-            shift + scale * model.z[i] if shift else scale * model.z[i]
-            for i, (shift, scale) in enumerate(zip(tr.shift, tr.scale, strict=True))
-        ]
-        self.rows: list[Any] = []
-        self.blocks: list[tuple[str, int]] = []
 
-    def add(self, label: str, rows: list[Any]) -> None:
-        self.rows.extend(rows)
-        self.blocks.append((label, len(rows)))
+class PyomoAlgebra:
+    """:class:`~solvers.algebra.ExpressionAlgebra` over ``model.z``: object arrays, node by node.
 
-    def shared(self, name: str, table: list[list[Any]]) -> list[list[Any]]:
-        """``table`` as named Pyomo Expressions: the NL file then holds each once (a defined
+    Every model expression is elementwise, so one scalar evaluation per node is the same function
+    as CasADi's evaluation on a row of nodes.
+    """
+
+    def __init__(self, model: pyo.ConcreteModel):
+        self.model = model
+        self.math: MathNamespace = pyomo_namespace()
+        self._tables = 0
+
+    def decision_values(self, shift: np.ndarray, scale: np.ndarray) -> np.ndarray:
+        z = self.model.z
+        return _objects(
+            shift.shape,
+            lambda i: (
+                float(shift[i]) + float(scale[i]) * z[i] if shift[i] else float(scale[i]) * z[i]
+            ),
+        )
+
+    def take(self, vector: np.ndarray, index: np.ndarray) -> np.ndarray:
+        return vector[index]
+
+    def node_times(self, start: Any, duration: Any, fractions: np.ndarray) -> np.ndarray:
+        return _objects(fractions.shape, lambda j: start + duration * float(fractions[j]))
+
+    def environment(self, base: dict[str, Any], rows: dict[str, Any], n: int) -> list[dict]:
+        return [{**base, **{name: row[j] for name, row in rows.items()}} for j in range(n)]
+
+    def rows_of(self, function: ModelFunction, env: list[dict], n: int) -> np.ndarray:
+        return _objects((n,), lambda j: function(env[j], self.math))
+
+    def table_of(
+        self, function: ModelFunction, names: Iterable[str], env: list[dict], n: int
+    ) -> np.ndarray:
+        """The table as named Pyomo Expressions: the NL file then holds each once (a defined
         variable that ASL evaluates once per call) instead of a copy in every row using it."""
+        values = [function(node_env, self.math) for node_env in env]
+        names = list(names)
         component = pyo.Expression(
-            range(len(table)),
-            range(len(table[0]) if table else 0),
-            rule=lambda _, i, j: table[i][j],
+            range(len(names)), range(n), rule=lambda _, i, j: values[j][names[i]]
         )
-        self.model.add_component(name, component)
-        return [[component[i, j] for j in range(len(row))] for i, row in enumerate(table)]
+        self.model.add_component(f"table_{self._tables}", component)
+        self._tables += 1
+        return _objects((len(names), n), lambda i, j: component[i, j])
 
-    def time(self, index: int | None, spec: PhaseTime) -> Any:
-        return spec.lower if index is None else self.value[index]
-
-    def build(self) -> Any:
-        """All rows of g; returns the objective."""
-        tr, m = self.tr, self.m
-        params = {name: self.value[i] for name, i in tr.parameter_index.items()}
-        base_env: dict[str, Any] = {**tr.problem.constants, **params, "pi": math.pi}
-        endpoint_env = dict(base_env)
-        objective: Any = 0.0
-        for layout in tr.layouts:
-            objective = objective + self.phase(layout, base_env, endpoint_env)
-        if tr.problem.mayer is not None:
-            objective = objective + tr.problem.mayer.evaluate(endpoint_env, m)
-        for constraint in tr.problem.boundary:
-            self.add(constraint.label, [constraint.expr.evaluate(endpoint_env, m)])
-        return objective
-
-    def phase(self, layout: PhaseLayout, base_env: dict, endpoint_env: dict) -> Any:
-        """A phase's defects, path rows, duration row and endpoints; returns its Lagrange cost."""
-        phase, geometry, m = layout.phase, layout.geometry, self.m
-        n = layout.mesh.total_nodes
-        t0 = self.time(layout.t0_index, phase.initial_time)
-        tf = self.time(layout.tf_index, phase.final_time)
-        duration = tf - t0
-        x = [[self.value[k] for k in row] for row in layout.x_index]
-        u = [[self.value[k] for k in row] for row in layout.u_index]
-        envs = []
-        for j in range(n):
-            env = dict(base_env, t=t0 + duration * float(geometry.node_fraction[j]))
-            env.update({name: x[i][j] for i, name in enumerate(phase.states)})
-            env.update({name: u[i][j] for i, name in enumerate(phase.controls)})
-            envs.append(env)
-        rhs = [phase.rhs(env, m) for env in envs]
-        x_scale = [self.tr.scale[k] for k in layout.x_index[:, 0]]
-        f = self.shared(
-            f"rhs_{len(self.blocks)}", [[r[name] for r in rhs] for name in phase.states]
-        )
-        difference, integral = geometry.difference, geometry.integral
-        defects = []  # row-major in (defect row, state), as the transcription's vec()
-        for r in range(difference.shape[0]):
-            for i in range(len(phase.states)):
-                change = _row_product(difference, r, x[i])
-                defects.append((change - duration * _row_product(integral, r, f[i])) / x_scale[i])
-        self.add(f"{phase.name}: defects", defects)
-        for constraint in phase.path:
-            self.add(
-                f"{phase.name}: {constraint.label}",
-                [constraint.expr.evaluate(env, m) for env in envs],
+    def product(self, table: np.ndarray, matrix: sp.csr_matrix) -> np.ndarray:
+        def entry(i: int, row: int) -> Any:
+            stored = slice(matrix.indptr[row], matrix.indptr[row + 1])
+            return pyo.quicksum(
+                float(w) * table[i, c]
+                for w, c in zip(matrix.data[stored], matrix.indices[stored], strict=True)
             )
-        if layout.t0_index is not None or layout.tf_index is not None:
-            self.add(f"{phase.name}: duration", [duration])
-        endpoint_env[endpoint_key("initial", phase.name, "t")] = t0
-        endpoint_env[endpoint_key("final", phase.name, "t")] = tf
-        for i, name in enumerate(phase.states):
-            endpoint_env[endpoint_key("initial", phase.name, name)] = x[i][0]
-            endpoint_env[endpoint_key("final", phase.name, name)] = x[i][-1]
-        if phase.lagrange is None:
-            return 0.0
-        integrand = [phase.lagrange.evaluate(env, m) for env in envs]
-        return duration * pyo.quicksum(
-            float(w) * value for w, value in zip(geometry.node_weight, integrand, strict=True)
-        )
+
+        return _objects((table.shape[0], matrix.shape[0]), entry)
+
+    def divide_rows(self, table: np.ndarray, divisors: np.ndarray) -> np.ndarray:
+        return _objects(table.shape, lambda i, j: table[i, j] / float(divisors[i]))
+
+    def weighted_sum(self, row: np.ndarray, weights: np.ndarray) -> Any:
+        return pyo.quicksum(float(w) * value for w, value in zip(weights, row, strict=True))
+
+    def flatten(self, value: Any) -> list[Any]:
+        if isinstance(value, np.ndarray):
+            return list(value.ravel(order="F"))
+        return [value]
 
 
-def _row_product(matrix: Any, row: int, values: list[Any]) -> Any:
-    """Σ_c matrix[row, c] · values[c] over the stored entries of a CSR matrix's row."""
-    entries = slice(matrix.indptr[row], matrix.indptr[row + 1])
-    return pyo.quicksum(
-        float(w) * values[c]
-        for w, c in zip(matrix.data[entries], matrix.indices[entries], strict=True)
-    )
-
-
-def _check_ordering(tr: Transcription, blocks: list[tuple[str, int]]) -> None:
-    """The Pyomo rows must be the transcription's rows, block by block."""
-    expected = [(label, rows.stop - rows.start) for label, rows in tr.g_blocks]
-    if blocks != expected:
-        raise RuntimeError(f"Pyomo rows {blocks} do not match the transcription's {expected}")
-
-
-def build_model(tr: Transcription, z0: np.ndarray) -> PyomoNLPModel:
-    """The Pyomo model of ``tr``'s NLP, started at the scaled point ``z0``."""
-    model = pyo.ConcreteModel(name=tr.problem.name)
-    lbz, ubz = tr.lbz, tr.ubz
+def build_model(nlp: NLP, z0: np.ndarray) -> PyomoNLPModel:
+    """The Pyomo model of ``nlp``'s walk, started at the scaled point ``z0``."""
+    model = pyo.ConcreteModel()
+    lbz, ubz, lbg, ubg = nlp.lbz, nlp.ubz, nlp.lbg, nlp.ubg
     model.z = pyo.Var(
-        range(tr.nz),
+        range(len(lbz)),
         bounds=lambda _, i: (_bound(lbz[i]), _bound(ubz[i])),
         initialize=lambda _, i: float(z0[i]),
     )
-    builder = _Builder(tr, model)
-    objective = builder.build()
-    _check_ordering(tr, builder.blocks)
-    rows = builder.rows
+    objective: Any = 0.0
+    rows: list[Any] = []
+    for block in nlp.walk(PyomoAlgebra(model)):
+        if block.kind == "cost":
+            objective = objective + block.expr
+        else:
+            rows.extend(block.expr)
     skipped = frozenset(
         k
         for k, row in enumerate(rows)
-        if not is_potentially_variable(row)
-        or not (np.isfinite(tr.lbg[k]) or np.isfinite(tr.ubg[k]))
+        if not is_potentially_variable(row) or not (np.isfinite(lbg[k]) or np.isfinite(ubg[k]))
     )
 
     def row_rule(_, k: int) -> Any:
         if k in skipped:
             return pyo.Constraint.Skip
-        lower, upper = tr.lbg[k], tr.ubg[k]
+        lower, upper = lbg[k], ubg[k]
         if lower == upper:
             return rows[k] == float(lower)
         return (_bound(lower), rows[k], _bound(upper))

@@ -116,7 +116,7 @@ def test_pyomo_model_rows_equal_the_casadi_rows():
     meshes = {"coast": Mesh.uniform(2, 5), "burn": Mesh((0.0, 0.3, 1.0), (6, 9))}
     nlp = nlp_of(problem, meshes)
     point = nlp.z0 + 0.01 * np.sin(np.arange(len(nlp.z0)))
-    built = build_model(nlp.source, point)
+    built = build_model(nlp, point)
     g = np.asarray(ca.Function("g", [nlp.z], [nlp.g, nlp.f])(point)[0]).ravel()
     f = float(ca.Function("f", [nlp.z], [nlp.f])(point))
     rows = [built.constraint(k) for k in range(len(g))]

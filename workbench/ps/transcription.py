@@ -15,9 +15,10 @@ every segment gives two derivative equations for one shared state, which only th
 absorb) nor weakened (a summed equation there leaves the one-sided derivatives free, and the
 optimiser puts kinks at the boundaries).  Rows are divided by their state's scale.  The Lagrange
 term uses the Gauss–Lobatto quadrature (Eq. 3.59).  Decision variables are scaled affinely,
-value = shift + scale · z.  The NLP is a CasADi MX graph: each expression is evaluated once on
-whole rows of nodes, so the graph size does not grow with the mesh, and IPOPT gets exact sparse
-Jacobians and Hessians from CasADi's matrix-level differentiation.
+value = shift + scale · z.  These rows and terms are the blocks of one walk
+(:mod:`workbench.ps.nlp_walk`); here they are a CasADi MX graph
+(:mod:`workbench.ps.casadi_algebra`), and IPOPT gets exact sparse Jacobians and Hessians from
+CasADi's matrix-level differentiation.
 """
 
 from __future__ import annotations
@@ -32,10 +33,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from solvers.base import NLP
-from workbench.mathns import casadi_namespace
-from workbench.ocp.expr import endpoint_key
 from workbench.ocp.model import Bound, Mesh, Phase, PhaseTime, Problem, Variable
+from workbench.ps.casadi_algebra import CasadiAlgebra
 from workbench.ps.lgl import lgl_rule
+from workbench.ps.nlp_walk import NLPWalk
 
 
 def variable_scaling(variable: Variable | PhaseTime) -> tuple[float, float]:
@@ -118,17 +119,6 @@ class PhaseLayout:
     defect_rows: slice | None = None
 
 
-def _row(value: Any, n: int) -> Any:
-    """Broadcast a scalar result of an expression to a 1×n row."""
-    if isinstance(value, ca.SX | ca.MX | ca.DM):
-        if value.shape == (1, n):
-            return value
-        if value.numel() == 1:
-            return ca.repmat(value, 1, n)
-        return ca.reshape(value, 1, n)
-    return ca.DM.ones(1, n) * float(value)
-
-
 class Transcription:
     """The NLP of a validated problem on given meshes, with the maps to decode its solution."""
 
@@ -147,6 +137,13 @@ class Transcription:
         }
         self.nz = len(self.shift)
         self.g_blocks: list[tuple[str, slice]] = []
+        self.walk = NLPWalk(
+            problem,
+            self.layouts,
+            self.parameter_index,
+            np.asarray(self.shift),
+            np.asarray(self.scale),
+        )
         self._build()
 
     # -- decision vector ---------------------------------------------------------------------
@@ -183,86 +180,29 @@ class Transcription:
 
     # -- expressions -----------------------------------------------------------------------
     def _build(self) -> None:
-        m = casadi_namespace()
-        z = ca.MX.sym("z", self.nz)
-        value = ca.DM(self.shift) + ca.DM(self.scale) * z
-        self.z_symbol = z
-        params = {name: value[i] for name, i in self.parameter_index.items()}
-        base_env: dict[str, Any] = {**self.problem.constants, **params, "pi": math.pi}
-        endpoint_env: dict[str, Any] = dict(base_env)
-        self._g_parts: list[Any] = []
-        self._lbg: list[float] = []
-        self._ubg: list[float] = []
+        """f and g in CasADi from the walk's blocks; each block's rows of g in ``g_blocks``."""
+        self.z_symbol = ca.MX.sym("z", self.nz)
+        layouts = {layout.phase.name: layout for layout in self.layouts}
         objective: Any = 0.0
-        for layout in self.layouts:
-            objective = objective + self._build_phase(layout, value, base_env, endpoint_env, m)
-        if self.problem.mayer is not None:
-            objective = objective + self.problem.mayer.evaluate(endpoint_env, m)
-        for constraint in self.problem.boundary:
-            value_at_ends = constraint.expr.evaluate(endpoint_env, m)
-            self._add_rows(constraint.label, value_at_ends, constraint.bound)
+        parts: list[ca.MX] = []
+        lbg: list[float] = []
+        ubg: list[float] = []
+        for block in self.walk(CasadiAlgebra(self.z_symbol)):
+            if block.kind == "cost":
+                objective = objective + block.expr
+                continue
+            size = block.expr.numel()
+            rows = slice(len(lbg), len(lbg) + size)
+            parts.append(block.expr)
+            lbg.extend([block.lower] * size)
+            ubg.extend([block.upper] * size)
+            self.g_blocks.append((block.label, rows))
+            if block.kind == "defects":
+                layouts[block.phase].defect_rows = rows
         self.f = objective if isinstance(objective, ca.MX) else ca.MX(objective)
-        self.g = ca.vertcat(*self._g_parts) if self._g_parts else ca.MX(0, 1)
-        self.lbg = np.asarray(self._lbg, dtype=float)
-        self.ubg = np.asarray(self._ubg, dtype=float)
-
-    def _add_rows(self, label: str, expr: Any, bound: Bound) -> slice:
-        flat = ca.vec(expr if isinstance(expr, ca.MX) else ca.MX(expr))
-        start = len(self._lbg)
-        self._g_parts.append(flat)
-        self._lbg.extend([bound.lower] * flat.numel())
-        self._ubg.extend([bound.upper] * flat.numel())
-        rows = slice(start, len(self._lbg))
-        self.g_blocks.append((label, rows))
-        return rows
-
-    def _build_phase(self, layout: PhaseLayout, value, base_env, endpoint_env, m) -> Any:
-        """Add a phase's defects, path constraints and endpoint values; return its Lagrange cost."""
-        phase, geometry = layout.phase, layout.geometry
-        n = layout.mesh.total_nodes
-        t0 = self._time(value, layout.t0_index, phase.initial_time)
-        tf = self._time(value, layout.tf_index, phase.final_time)
-        duration = tf - t0
-        x_nodes = self._matrix(value, layout.x_index)
-        u_nodes = self._matrix(value, layout.u_index)
-        env = dict(base_env, t=t0 + duration * ca.DM(geometry.node_fraction).T)
-        env.update({name: x_nodes[i, :] for i, name in enumerate(phase.states)})
-        env.update({name: u_nodes[i, :] for i, name in enumerate(phase.controls)})
-        rhs = phase.rhs(env, m)
-        f_nodes = ca.vertcat(*(_row(rhs[name], n) for name in phase.states))
-        x_scale = np.array([self.scale[i] for i in layout.x_index[:, 0]])
-        difference = ca.DM(sp.csc_matrix(geometry.difference.T))
-        integral = ca.DM(sp.csc_matrix(geometry.integral.T))
-        defect = ca.mtimes(x_nodes, difference) - duration * ca.mtimes(f_nodes, integral)
-        defect = defect * ca.repmat(ca.DM(1.0 / x_scale), 1, geometry.difference.shape[0])
-        layout.defect_rows = self._add_rows(f"{phase.name}: defects", defect, Bound(0.0, 0.0))
-        for constraint in phase.path:
-            self._add_rows(
-                f"{phase.name}: {constraint.label}",
-                _row(constraint.expr.evaluate(env, m), n),
-                constraint.bound,
-            )
-        if layout.t0_index is not None or layout.tf_index is not None:
-            self._add_rows(f"{phase.name}: duration", duration, Bound(0.0, math.inf))
-        endpoint_env[endpoint_key("initial", phase.name, "t")] = t0
-        endpoint_env[endpoint_key("final", phase.name, "t")] = tf
-        for i, name in enumerate(phase.states):
-            endpoint_env[endpoint_key("initial", phase.name, name)] = x_nodes[i, 0]
-            endpoint_env[endpoint_key("final", phase.name, name)] = x_nodes[i, -1]
-        if phase.lagrange is None:
-            return 0.0
-        integrand = _row(phase.lagrange.evaluate(env, m), n)
-        return duration * ca.mtimes(integrand, ca.DM(geometry.node_weight))
-
-    @staticmethod
-    def _matrix(value: ca.MX, index: np.ndarray) -> ca.MX:
-        """The matrix of values at ``index`` (rows: variables, columns: nodes)."""
-        rows, cols = index.shape
-        return ca.reshape(value[index.T.ravel().tolist()], rows, cols)
-
-    @staticmethod
-    def _time(value: ca.MX, index: int | None, spec: PhaseTime) -> Any:
-        return spec.lower if index is None else value[index]
+        self.g = ca.vertcat(*parts) if parts else ca.MX(0, 1)
+        self.lbg = np.asarray(lbg, dtype=float)
+        self.ubg = np.asarray(ubg, dtype=float)
 
     # -- values ----------------------------------------------------------------------------
     def to_scaled(self, values: np.ndarray) -> np.ndarray:
@@ -275,4 +215,4 @@ class Transcription:
         """The NLP with a start point given in unscaled values."""
         lbz, ubz = np.asarray(self.lbz), np.asarray(self.ubz)
         z0 = np.clip(self.to_scaled(values0), lbz, ubz)
-        return NLP(self.z_symbol, self.f, self.g, lbz, ubz, self.lbg, self.ubg, z0, source=self)
+        return NLP(self.z_symbol, self.f, self.g, lbz, ubz, self.lbg, self.ubg, z0, walk=self.walk)
