@@ -1,6 +1,6 @@
 """Legendre–Gauss–Lobatto (LGL) numerics in double precision (thesis section 3.3.2).
 
-Everything here avoids the monomial basis (REFERENCES §3): Legendre values come from the
+Everything here avoids the monomial basis (docs/references.md §3): Legendre values come from the
 three-term recurrence, nodes from Newton's method, interpolation from the barycentric formula.
 """
 
@@ -78,7 +78,7 @@ class LGLRule:
 
 
 def differentiation_matrix(nodes: np.ndarray, legendre_at_nodes: np.ndarray) -> np.ndarray:
-    """LGL differentiation matrix, Eq. 3.57 as corrected in REFERENCES §1.
+    """LGL differentiation matrix, Eq. 3.57 as corrected in docs/references.md §1.
 
     D_ij = P_N(τ_i) / (P_N(τ_j) (τ_i − τ_j)) for i ≠ j; the diagonal is minus the row sum of
     the off-diagonal entries (exact differentiation of constants, accurate at large N).

@@ -1,6 +1,6 @@
 """The shell obstacle course of paper 4 (Belytschko et al. 1985, Raasch hook, square plates).
 
-Reference values are those of REFERENCES.md section 5.  Symmetry is used wherever the problem
+Reference values are those of docs/references.md §5.  Symmetry is used wherever the problem
 has it; every builder takes the mesh density ``N`` (elements along the shorter mesh side) and
 returns a :class:`ShellProblem` on a structured mesh, whose parameter coordinates can be
 perturbed (:func:`workbench.shells.mesh.perturbed_parameters`) and mapped by ``mesh.surface``.
@@ -139,7 +139,7 @@ def raasch_hook(density: int) -> ShellProblem:
     reference tip displacement 5.02 (Knight 1997) at mid-width.  Mesh 6N x N.
 
     Choice: the second arc curves the other way (centres on opposite sides, an S-shaped strip);
-    REFERENCES.md does not fix the sense.  The clamped end holds all translations and takes the
+    The reference data do not fix the sense.  The clamped end holds all translations and takes the
     mirror (zero-slope) bending rule.
     """
     r1, r2, width = 14.0, 46.0, 20.0

@@ -1,6 +1,6 @@
 """Why a web OCP cannot be solved: the angular-momentum budget and an elastic (phase-1) solve.
 
-Budget (REFERENCES §2: dH/dt = M with straight arms, M ≥ 0): the torque can only add angular
+Budget (docs/references.md §2: dH/dt = M with straight arms, M ≥ 0): the torque can only add angular
 momentum, at most M_max·t_f over the deployment, so the final state (straight arms at rest
 relative to the hub, ω = ω_f) needs H₀ ≤ H_f ≤ H₀ + M_max t_f.  While the arms are coiled a
 distributed web's H also drifts with M = 0 (hub_coiled.coiled_invariants), so the budget is a

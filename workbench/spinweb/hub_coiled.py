@@ -8,11 +8,12 @@ the events α = ±π/2:
 * coiled clockwise, α < −π/2: :func:`coiled_clockwise_rhs` (Eqs. 3.41–3.43, s_ϕ = −1);
 * straight, |α| ≤ π/2: :func:`straight_rhs` (Eqs. 3.39–3.40, L = L_max);
 * coiled counter-clockwise, α > π/2: :func:`coiled_counterclockwise_rhs` (Eqs. 3.29–3.31 with
-  s_ϕ = +1, REFERENCES §1), L = L_max − r(α − π/2).
+  s_ϕ = +1, docs/references.md §1), L = L_max − r(α − π/2).
 
 While coiled the still-coiled web turns with the hub: J(L) = J_hub + (a(L_max) − a(L)) r², so
-J(L) + a r² is constant and matches the straight regime at α = −π/2 (REFERENCES §1).  Positive
-torque spins the hub up: dH/dt = M for the model's angular momentum H (REFERENCES §2).
+J(L) + a r² is constant and matches the straight regime at α = −π/2 (docs/references.md §1).
+Positive torque spins the hub up: dH/dt = M for the model's angular momentum H
+(docs/references.md §2).
 """
 
 from __future__ import annotations
@@ -114,11 +115,11 @@ def straight_tension(x: Any, u: Any, p: ModelConstants, m: MathNamespace) -> Any
     return a * p.hub_radius * radial + b * (omega + alpha_dot) ** 2
 
 
-# --- invariants (REFERENCES §2) -----------------------------------------------------------------
+# --- invariants (docs/references.md §2) -----------------------------------------------------------
 
 
 def invariants(omega, alpha_dot, cos_arm, inertia, a, b, r):
-    """H and E of REFERENCES §2 from ω, α̇, cos φ (arm angle), J, a, b and r."""
+    """H and E of docs/references.md §2 from ω, α̇, cos φ (arm angle), J, a, b and r."""
     arm_rate = omega + alpha_dot
     momentum = (inertia + a * r**2) * omega + b * r * cos_arm * (2 * omega + alpha_dot)
     momentum = momentum + (b**2 / a) * arm_rate
@@ -129,7 +130,7 @@ def invariants(omega, alpha_dot, cos_arm, inertia, a, b, r):
 
 
 def straight_invariants(x: Any, p: ModelConstants, m: MathNamespace) -> tuple[Any, Any]:
-    """(H, E) with J = J_hub, L = L_max and arm angle φ = α (REFERENCES §2).
+    """(H, E) with J = J_hub, L = L_max and arm angle φ = α (docs/references.md §2).
 
     With M = 0 both are conserved by :func:`straight_rhs`; with a torque dH/dt = M, dE/dt = M ω.
     """

@@ -193,7 +193,7 @@ def hub_coiled_initial_state(
     """(x0, regime) at uncoiled length L₀ with the hub spinning at ω₀.
 
     Clockwise: ω = ω₀, α = −(π/2 + (L_max − L₀)/r), and α̇₀ defaults to the start-up limit ω₀
-    (as L → 0, a/b → ∞ in Eq. 3.41 forces α̇² → ω², the exact yo-yo start, REFERENCES §2).
+    (as L → 0, a/b → ∞ in Eq. 3.41 forces α̇² → ω², the exact yo-yo start, docs/references.md §2).
     Counter-clockwise is the mirror image: every state (and ``alpha_dot``) has the opposite
     sign, so the hub spins at −ω₀ and a law must be mirrored too (M → −M).
     """

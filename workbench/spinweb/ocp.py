@@ -81,7 +81,7 @@ def _vector_field(rhs: Callable, p: ModelConstants) -> Callable:
 
 
 def web_ocp(params: WebParameters, ocp: OCPSection, name: str = "web") -> Problem:
-    """The two-phase hub-coiled OCP for ``params`` (REFERENCES §1 defaults)."""
+    """The two-phase hub-coiled OCP for ``params`` (docs/references.md §1 defaults)."""
     p = params.constants()
     x0, _ = hub_coiled_initial_state(params)
     half_pi = math.pi / 2

@@ -2,10 +2,10 @@
 
 A pattern is data plus two functions.  ``deployed_mass(L, c, m)`` is a(L), the mass of the
 uncoiled part of all ``n`` arms together with the masses at their tips; ``first_moment(L, c, m)``
-is b(L) = ∫ l dm of that part about the point where it leaves the hub (REFERENCES §1 corrects the
-printed Eq. 3.22).  ``c`` is a :class:`~workbench.spinweb.parameters.ModelConstants` record and
-``m`` a :class:`~workbench.mathns.MathNamespace`, so the same functions evaluate numbers, NumPy
-arrays or CasADi expressions.  ``line_density(l, L, c)`` gives the mass per length of the
+is b(L) = ∫ l dm of that part about the point where it leaves the hub (docs/references.md §1
+corrects the printed Eq. 3.22).  ``c`` is a :class:`~workbench.spinweb.parameters.ModelConstants`
+record and ``m`` a :class:`~workbench.mathns.MathNamespace`, so the same functions evaluate numbers,
+NumPy arrays or CasADi expressions.  ``line_density(l, L, c)`` gives the mass per length of the
 uncoiled part (all arms), ``tip_mass(c)`` the point mass at the tip; they state the density the
 thesis assumes and let the tests check a and b by quadrature.  ``max_length(params)`` is the
 deployed arm length L_max.

@@ -51,7 +51,7 @@ def tension_for_length_acceleration(
 
 
 def spool_invariants(x: Any, p: ModelConstants, m: MathNamespace) -> tuple[Any, Any]:
-    """(H, E) of the spool model in the form of REFERENCES §2 with J = J(L), α → φ.
+    """(H, E) of the spool model in the form of docs/references.md §2 with J = J(L), α → φ.
 
     Reported for information; with spool tension doing work they are not conserved.
     """

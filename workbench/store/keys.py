@@ -1,4 +1,4 @@
-"""Run keys: the hash of a run's validated inputs, options and software version (issue 7 item 3)."""
+"""Run keys: the hash of a run's validated inputs, options and software version."""
 
 from __future__ import annotations
 

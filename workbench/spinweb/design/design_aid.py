@@ -1,4 +1,4 @@
-"""Design aid (issue 5, item 4): a recommended M̂ with a stated safety margin.
+"""Design aid: a recommended M̂ with a stated safety margin.
 
 From the M̂-scale margin curve of a robustness run: a grid scale is robust when its success
 rate has a 95 % Wilson lower bound ≥ ``target``; s_min is the smallest robust scale and s_max the

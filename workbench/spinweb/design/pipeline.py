@@ -158,7 +158,7 @@ def fit_law(
 def fit_record(
     outcome: FitOutcome, case: Mapping[str, Any], options: Mapping[str, Any], timings: dict
 ) -> RunRecord:
-    """The "fit" RunRecord of contracts.md (trajectories "closed_loop" and "optimal")."""
+    """The "fit" RunRecord (trajectories "closed_loop" and "optimal")."""
     summary = outcome.summary()
     metrics = {k: float(v) for k, v in outcome.validation.metrics.items()}
     metrics.update(fit_error=outcome.final.fit_error, curve_fit_error=outcome.curve.fit_error)

@@ -1,7 +1,7 @@
 """The trajectory a law is fitted to: an optimal solution (or a simulated run) as arrays.
 
 Built from a :class:`~workbench.ps.solution.Solution` of a web OCP case, from a stored solve
-:class:`~workbench.store.RunRecord` (trajectories "coil-off" and "straight", contracts.md), or
+:class:`~workbench.store.RunRecord` (trajectories "coil-off" and "straight"), or
 from a :class:`~workbench.sim.result.SimulationResult` (e.g. a spool run when no spool optimum
 exists).  Phase boundaries appear once; times are strictly increasing.
 """
@@ -18,7 +18,7 @@ import pandas as pd
 from workbench.errors import InputError
 from workbench.spinweb.parameters import WebParameters, web_parameters_from_table
 
-#: Columns of the "optimal" trajectory of a fit record (contracts.md).
+#: Columns of the "optimal" trajectory of a fit record (:func:`.pipeline.fit_record`).
 HUB_STATES = ("omega", "alpha", "alpha_dot")
 SPOOL_STATES = ("omega", "phi", "phi_dot", "L", "L_dot")
 

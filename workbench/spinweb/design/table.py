@@ -2,7 +2,7 @@
 
 Columns: case, law, mode, reference (what was fitted: "optimal" or "simulated"), every law
 parameter (fitted and fixed, SI units in the ``<name>_unit`` column next to it), the fitted
-names, fit_error and start_cost, the validation metrics (issue 5, item 2) and the run ids.
+names, fit_error and start_cost, the validation metrics (:mod:`.validation`) and the run ids.
 CSV, JSON (with ``schema`` and ``schema_version`` for flight-software tooling) and xlsx read back
 to the same table; LaTeX is for reports and is write-only.
 """

@@ -1,4 +1,4 @@
-"""Validation of a law on the analytical model (issue 5, item 2): closed loop vs the optimum.
+"""Validation of a law on the analytical model: closed loop vs the optimum.
 
 The law runs from the reference's start to t_f + ``tail_time``; the deployment metrics are
 taken up to t_f, the residual arm oscillation over the tail after the torque ends (from t_f

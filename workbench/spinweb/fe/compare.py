@@ -1,4 +1,4 @@
-"""The same law on the analytical model (``workbench.sim``) and on the FE web (issue 6 item 7)."""
+"""The same law on the analytical model (``workbench.sim``) and on the FE web."""
 
 from __future__ import annotations
 

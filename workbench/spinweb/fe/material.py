@@ -1,4 +1,4 @@
-"""Cable data of the FE web (REFERENCES §6, paper 2) and the explicit time step it implies."""
+"""Cable data of the FE web (paper 2, docs/references.md §6) and the explicit time step."""
 
 from __future__ import annotations
 

@@ -10,7 +10,7 @@ from workbench.spinweb.fe.torque_codes import compile_law
 
 
 def summarise(result: FEResult) -> dict:
-    """The figures ``workbench fe --json`` prints (issue 6 item 8)."""
+    """The figures ``workbench fe --json`` prints."""
     h = result.history
     h0 = float(h.angular_momentum.iloc[0])
     balance = h.angular_momentum - h0 - h.torque_impulse
