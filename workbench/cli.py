@@ -39,6 +39,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "show",
     "batch",
     "fit",
+    "design",
     "robust",
     "export",
 )

@@ -10,6 +10,7 @@ Sections (unknown ones are errors)::
     [ocp]         OCPSection: cost = "torque" | "torque-and-rate", rate_weight, free_final_time,
                   coil_off_mesh / straight_mesh = { segments, nodes, grading }, guess_law, ...
     [solver]      the generic solver defaults (mesh_tol, max_mesh_iterations, ...)
+    [requirements] the design requirements (:mod:`workbench.spinweb.requirements`)
 
 :func:`load_web_ocp` returns the problem with its simulated first guess applied, the solver
 defaults, and a function adding the web-specific figures to a solution summary.
@@ -32,9 +33,10 @@ from workbench.ps.solution import MeshIteration, Solution
 from .cases import CaseSection, _validated, model_section_from_table
 from .ocp import COIL_OFF, OCPSection, apply_simulation_guess, guess_simulation, web_ocp
 from .parameters import WebParameters, web_parameters_from_table
+from .requirements import requirements_from_table
 from .spool_ocp import SpoolOCPCase, SpoolOCPSection, build_spool_case
 
-SECTIONS = ("case", "model", "parameters", "ocp", "solver")
+SECTIONS = ("case", "model", "parameters", "ocp", "solver", "requirements")
 
 
 @dataclass
@@ -123,6 +125,7 @@ def load_web_ocp(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | 
         section = SpoolOCPSection if model.kind == "spool-coiled" else OCPSection
         ocp = _validated(section, data.get("ocp", {}), "[ocp]")
         solver = _validated(SolverSpec, data.get("solver", {}), "[solver]")
+        requirements_from_table(data.get("requirements"), parameters)
     except InputError as error:
         raise InputError(f"{source}: {error.where}", error.problem, error.fix) from None
     if model.kind == "spool-coiled":

@@ -26,12 +26,28 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.errors import InputError
 
-from .parameters import WebParameters
+from .parameters import WebParameters, web_parameters_from_table
 
-#: A margin counts as met down to this share of the limit's scale (round-off of the solvers).
-RESOLUTION = 1e-9
+#: A margin counts as met down to this share of the limit's scale: the accuracy of the LGL
+#: solutions (mesh tolerance 1e-6) and of the simulations.
+RESOLUTION = 1e-6
 
 Verdict = Literal["pass", "fail"]
+
+#: Every requirement :func:`evaluate` can judge, in report order (the last two are optional).
+REQUIREMENT_NAMES = (
+    "reaches_final_time",
+    "omega_min",
+    "hub_reversal",
+    "final_omega",
+    "final_angle",
+    "final_angle_rate",
+    "residual_oscillation",
+    "torque_min",
+    "torque_max",
+    "torque_rate",
+    "power",
+)
 
 
 class RequirementsSection(BaseModel):
@@ -114,6 +130,13 @@ def requirements_from_table(
     from .cases import _validated
 
     return resolve(_validated(RequirementsSection, table or {}, "[requirements]"), parameters)
+
+
+def case_requirements(case: Mapping[str, Any]) -> Requirements:
+    """The requirements of a parsed case (web OCP, spool, physics or FE case file)."""
+    pattern = case.get("model", {}).get("pattern", "star")
+    parameters = web_parameters_from_table(case.get("parameters", {}), pattern=pattern)
+    return requirements_from_table(case.get("requirements"), parameters)
 
 
 @dataclass

@@ -15,7 +15,7 @@ from typing import Any
 import pandas as pd
 
 #: The kinds of run the store knows.
-RUN_KINDS = ("solve", "simulate", "fit", "robust", "fe", "shells")
+RUN_KINDS = ("solve", "simulate", "fit", "design", "robust", "fe", "shells")
 
 
 @dataclass

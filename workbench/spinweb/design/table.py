@@ -19,11 +19,12 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
+from workbench.spinweb.requirements import REQUIREMENT_NAMES
 
 from .families import UNITS
 
 SCHEMA = "spinweb-workbench/control-law-table"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 #: The validation metrics of a fit record, in table order.
 VALIDATION_METRICS = (
@@ -43,16 +44,31 @@ VALIDATION_METRICS = (
     "residual_alpha_amplitude",
     "residual_decays",
 )
-TEXT_COLUMNS = ("case", "law", "mode", "reference", "fitted", "fit_run_id", "solve_run_id")
+TEXT_COLUMNS = (
+    "case",
+    "law",
+    "mode",
+    "reference",
+    "fitted",
+    "verdict",
+    "failing",
+    "fit_run_id",
+    "solve_run_id",
+)
 PARAMETER_COLUMNS = tuple(c for name in UNITS for c in (name, f"{name}_unit"))
+MARGIN_COLUMNS = tuple(f"margin_{name}" for name in REQUIREMENT_NAMES)
 COLUMNS = (
     *TEXT_COLUMNS[:5],
     *PARAMETER_COLUMNS,
     "fit_error",
     "start_cost",
     *VALIDATION_METRICS,
-    *TEXT_COLUMNS[5:],
+    *TEXT_COLUMNS[5:7],
+    *MARGIN_COLUMNS,
+    *TEXT_COLUMNS[7:],
 )
+#: The run kinds a table row can come from.
+LAW_KINDS = ("fit", "design")
 FORMATS = ("csv", "json", "latex", "xlsx")
 
 
@@ -76,9 +92,12 @@ def normalised(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def row_from_record(record: Any) -> dict[str, Any]:
-    """The table row of one fit RunRecord (payload: law, mode, parameters, fixed, units...)."""
-    if record.kind != "fit":
-        raise InputError(f"run {record.run_id}", f"is a {record.kind!r} run", "export fit runs")
+    """The table row of one fit or design RunRecord (payload: law, mode, parameters, fixed,
+    units, verdicts...)."""
+    if record.kind not in LAW_KINDS:
+        raise InputError(
+            f"run {record.run_id}", f"is a {record.kind!r} run", "export fit or design runs"
+        )
     payload = record.payload
     values = {**payload.get("fixed", {}), **payload["parameters"]}
     row: dict[str, Any] = {
@@ -95,13 +114,20 @@ def row_from_record(record: Any) -> dict[str, Any]:
     row["start_cost"] = payload.get("start_cost", math.nan)
     for name in VALIDATION_METRICS:
         row[name] = record.metrics.get(name, math.nan)
+    verdicts = payload.get("verdicts", {})
+    row["verdict"] = payload.get("verdict", "")
+    row["failing"] = ";".join(
+        name for name, v in verdicts.items() if v.get("measured", True) and not v["pass"]
+    )
+    for name in REQUIREMENT_NAMES:
+        row[f"margin_{name}"] = record.metrics.get(f"margin_{name}", math.nan)
     row["fit_run_id"] = record.run_id or ""
     row["solve_run_id"] = record.parent or ""
     return row
 
 
 def table_from_records(records: Iterable[Any]) -> pd.DataFrame:
-    """One row per fit record, in the order given."""
+    """One row per fit or design record, in the order given."""
     rows = [row_from_record(r) for r in records]
     return normalised(pd.DataFrame(rows, columns=list(COLUMNS)))
 
@@ -176,10 +202,10 @@ def _latex_unit(unit: str) -> str:
 def latex_table(frame: pd.DataFrame) -> str:
     """A LaTeX tabular: case, law, mode, parameters with units, fit error, key metrics."""
     lines = [
-        r"\begin{tabular}{llllrrrr}",
+        r"\begin{tabular}{llllrrrrl}",
         r"\hline",
         r"case & law & mode & parameters & fit error & $\omega_{\min}$ [rad/s] & "
-        r"$\int M^2 / \int M^{*2}$ & residual $|\alpha|$ [rad] \\",
+        r"$\int M^2 / \int M^{*2}$ & residual $|\alpha|$ [rad] & verdict \\",
         r"\hline",
     ]
     for row in frame.to_dict("records"):
@@ -193,6 +219,8 @@ def latex_table(frame: pd.DataFrame) -> str:
             f"{row[c]:.4g}"
             for c in ("fit_error", "omega_min", "torque_squared_ratio", "residual_alpha_amplitude")
         ]
+        failing = f" ({_latex_escape(row['failing'])})" if row["failing"] else ""
+        cells.append(_latex_escape(row["verdict"]) + failing)
         lines.append(" & ".join(cells) + r" \\")
     lines += [r"\hline", r"\end{tabular}", ""]
     return "\n".join(lines)

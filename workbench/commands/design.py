@@ -1,0 +1,126 @@
+"""``workbench design CASE_OR_RUN --law NAME``: a law designed to the case's requirements."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from workbench.commands.exits import exits_on_error
+from workbench.commands.fit import fit_inputs
+from workbench.errors import ExitStatus, InputError
+from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.store.keys import json_safe
+
+OBJECTIVES = ("effort", "closeness")
+
+
+def _print(summary: dict) -> None:
+    typer.echo(f"law: {summary['law']} designed for {summary['objective']}: {summary['status']}")
+    typer.echo(f"  {summary['message']}")
+    typer.echo("parameters:")
+    for name, value in summary["parameters"].items():
+        typer.echo(f"  {name} = {value:.8g} {summary['units'][name]}")
+    for name, value in summary["fixed"].items():
+        typer.echo(f"  {name} = {value:.8g} (fixed)")
+    typer.echo(
+        f"effort ∫M²/J* = {summary['effort_ratio']:.6g}, closeness = {summary['closeness']:.6g}"
+    )
+    typer.echo("requirements (event simulation, rtol 1e-10):")
+    for name, verdict in summary["verdicts"].items():
+        word = "pass" if verdict["pass"] else ("n/a" if not verdict["measured"] else "FAIL")
+        typer.echo(
+            f"  {word:4} {name:22} value {verdict['value']:.6g} {verdict['unit']}, "
+            f"limit {verdict['limit']:.6g}, margin {verdict['margin']:.3g}"
+        )
+    if summary.get("fe"):
+        typer.echo(f"FE web: {summary['fe']['message']}")
+
+
+def design_command(
+    target: Annotated[str, typer.Argument(help="web OCP case (.toml) or the id of a solve run")],
+    law: Annotated[str, typer.Option("--law", help="mk, mk-power or mk-modified")],
+    objective: Annotated[
+        str, typer.Option("--objective", help="effort (least ∫M²) or closeness (to the optimum)")
+    ] = "effort",
+    fe: Annotated[
+        Path | None, typer.Option("--fe", help="FE case: check on the FE web and correct there")
+    ] = None,
+    front: Annotated[
+        Path | None, typer.Option("--front", help="also compute the trade-off front (HTML figure)")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    db: DbOption = None,
+    no_store: NoStoreOption = False,
+    force: ForceOption = False,
+) -> None:
+    """Design LAW to the case's [requirements]; exit 0 when every requirement passes, 1 if not."""
+    from workbench.spinweb.design.families import family
+
+    err = Console(stderr=True)
+    if family(law).model != "hub-coiled":
+        raise InputError("--law", f"{law!r} cannot be designed", "use mk, mk-power or mk-modified")
+    if objective not in OBJECTIVES:
+        raise InputError(
+            "--objective", f"unknown objective {objective!r}", "use effort or closeness"
+        )
+    case, options, source, extra = fit_inputs(target, law, "closed-loop", db)
+    options = {k: v for k, v in options.items() if k != "mode"} | {"objective": objective}
+    if fe is not None:
+        if not fe.is_file():
+            raise InputError("--fe", f"no FE case file {fe}", "give the path of an FE case")
+        options["fe_case"] = str(fe)
+    if front is not None:
+        options["front"] = True
+    with err.status(f"designing {law} ({objective}) for {source}"):
+        launched = launch(
+            "design",
+            case,
+            options,
+            db=db,
+            store=not no_store,
+            force=force,
+            source=source,
+            **extra,
+        )
+    record = launched.record
+    if record.status not in ("pass", "fail"):
+        typer.echo(f"error: {record.message}", err=True)
+        launched.finish()
+        raise typer.Exit(ExitStatus.FAILED)
+    payload = record.payload
+    summary = {
+        "law": payload["law"],
+        "parameters": payload["parameters"],
+        "fixed": payload["fixed"],
+        "units": payload["units"],
+        "status": record.status,
+        "message": record.message,
+        "verdicts": payload["verdicts"],
+        "objective": payload["objective"],
+        "effort_ratio": record.metrics.get("effort_ratio"),
+        "closeness": record.metrics.get("closeness"),
+        "bindings": payload["bindings"],
+        "fe": payload.get("fe"),
+        "run_id": record.run_id,
+    }
+    if front is not None:
+        import pandas as pd
+
+        from workbench.spinweb.design.designer import front_figure
+
+        front_figure(pd.DataFrame(payload["front"])).write_html(front)
+    if as_json:
+        typer.echo(json.dumps(json_safe(summary)))
+    else:
+        _print(summary)
+    launched.finish()
+    if record.status != "pass":
+        raise typer.Exit(ExitStatus.FAILED)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("design")(exits_on_error(design_command))

@@ -1,0 +1,82 @@
+"""The design job: an MK-type law designed to the case's requirements, confirmed and judged.
+
+Case: a web OCP case (solved here unless ``solve_run_id`` names a stored solve in store ``db``);
+its ``[requirements]`` table sets the limits.  Options: ``law`` (mk, mk-power, mk-modified),
+``objective`` ("effort": least ∫M² dt; "closeness": nearest the optimal torque history),
+``design`` (fields of :class:`~workbench.spinweb.design.designer.DesignOptions`), ``front``
+(also compute the trade-off front), ``fe_case`` (an FE case file: check the design on the FE
+web and correct it there, :mod:`workbench.spinweb.design.fe_correction`).
+
+Record: status "pass" or "fail" (the confirming event simulation against every requirement),
+metrics effort_ratio, closeness, ``margin_<requirement>`` and the validation metrics of the fit
+job; payload law, mode "design", objective, parameters, fixed, units, verdicts, requirements,
+bindings, the front rows and the FE correction; trajectories "closed_loop" and "optimal".
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from workbench.errors import InputError, input_error_from
+from workbench.store import RunRecord
+
+from .common import checked_options
+from .fit import load_reference
+
+OPTIONS = {
+    "law": "mk-power",
+    "objective": "effort",
+    "solve_run_id": None,
+    "db": None,
+    "design": {},
+    "front": False,
+    "fe_case": None,
+}
+
+
+def _design_options(settings: dict):
+    from pydantic import ValidationError
+
+    from workbench.spinweb.design.designer import DesignOptions
+
+    try:
+        return DesignOptions(objective=settings["objective"], **settings["design"])
+    except ValidationError as error:
+        raise input_error_from(error, "design options") from None
+
+
+def execute(
+    case: dict, source: str, options: dict, progress=None, reference=None
+) -> tuple[RunRecord, dict[str, Any]]:
+    """Design, confirm, optionally sweep the front and correct on the FE web; build the record."""
+    from workbench.spinweb.design.designer import design_law, trade_off_front
+    from workbench.spinweb.design.families import family
+    from workbench.spinweb.design.record import design_record
+    from workbench.spinweb.requirements import case_requirements
+
+    settings = checked_options(options, OPTIONS, "design")
+    if family(settings["law"]).model != "hub-coiled":
+        raise InputError(
+            "--law", f"{settings['law']!r} cannot be designed", "use mk, mk-power, mk-modified"
+        )
+    design_options = _design_options(settings)
+    requirements = case_requirements(case)
+    timings: dict[str, float] = {}
+    if reference is None:
+        reference = load_reference(case, source, settings, timings)
+    result = design_law(reference, settings["law"], requirements, design_options, progress)
+    objects: dict[str, Any] = {"design": result, "reference": reference}
+    if settings["front"]:
+        objects["front"] = trade_off_front(
+            settings["law"], reference, requirements, design_options, progress
+        )
+    if settings["fe_case"]:
+        from workbench.spinweb.design.fe_correction import correct_on_fe
+
+        objects["fe"] = correct_on_fe(result, settings["fe_case"], source, progress)
+    record = design_record(result, reference, case, options, objects, timings)
+    return record, objects
+
+
+def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
+    return execute(case, source, options, progress)[0]
