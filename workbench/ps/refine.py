@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from itertools import pairwise
 
 import numpy as np
@@ -166,6 +167,74 @@ def verified(problem: Problem, solution: Solution, options: SolveOptions) -> boo
     return solution.max_defect <= options.mesh_tol
 
 
+@dataclass(frozen=True)
+class PassErrors:
+    """One pass's per-phase segment errors (:func:`~workbench.ps.error_estimate.segment_errors`)
+    and bound excursions (:func:`~workbench.ps.bound_check.segment_violations`)."""
+
+    errors: dict[str, np.ndarray]
+    violations: dict[str, tuple[np.ndarray, np.ndarray]]
+
+    @classmethod
+    def of(cls, problem: Problem, solution: Solution) -> PassErrors:
+        return cls(segment_errors(problem, solution), segment_violations(problem, solution))
+
+    @property
+    def max_error(self) -> float:
+        return max(float(np.max(e)) for e in self.errors.values())
+
+    @property
+    def max_violation(self) -> float:
+        return max(float(np.max(v[0])) for v in self.violations.values())
+
+    def within(self, tol: float) -> bool:
+        """Whether every segment is within ``tol`` and within its bounds by ``tol``."""
+        return self.max_error <= tol and self.max_violation <= tol
+
+
+def next_meshes(
+    names: list[str],
+    solution: Solution,
+    found: PassErrors,
+    options: SolveOptions,
+    previous: dict[str, tuple[Mesh, np.ndarray]],
+) -> dict[str, Mesh]:
+    """The next mesh of each phase: a confirmation mesh when the pass is within tolerance, else
+    refined on its errors, bound excursions and the segments stalled since the ``previous``
+    pass (each phase's mesh and errors then)."""
+    if found.within(options.mesh_tol):
+        return {
+            name: confirmation_mesh(solution.phase(name), found.errors[name], options)
+            for name in names
+        }
+    return {
+        name: refine_mesh(
+            solution.phase(name),
+            found.errors[name],
+            options,
+            violations=found.violations[name],
+            stalled=stalled_segments(
+                solution.phase(name).mesh, found.errors[name], previous.get(name)
+            ),
+        )
+        for name in names
+    }
+
+
+def mesh_limit_message(
+    meshes: dict[str, Mesh], options: SolveOptions, max_error: float
+) -> str | None:
+    """Why ``meshes`` are too large for ``options.max_segments`` / ``max_nodes``, or None."""
+    segments = sum(m.segments for m in meshes.values())
+    nodes = sum(m.total_nodes for m in meshes.values())
+    if segments <= options.max_segments and nodes <= options.max_nodes:
+        return None
+    return (
+        f"mesh limit reached: the next mesh would need {segments} segments / {nodes} nodes "
+        f"(limits {options.max_segments} / {options.max_nodes}); error {max_error:.2e}"
+    )
+
+
 def _record(index: int, solution: Solution, max_error: float) -> MeshIteration:
     return MeshIteration(
         iteration=index,
@@ -177,6 +246,39 @@ def _record(index: int, solution: Solution, max_error: float) -> MeshIteration:
         iterations=solution.iterations,
         solve_seconds=solution.solve_seconds,
     )
+
+
+@dataclass
+class _Totals:
+    """NLP iterations and times summed over the passes."""
+
+    iterations: int = 0
+    setup_seconds: float = 0.0
+    solve_seconds: float = 0.0
+
+    def add(self, solution: Solution) -> None:
+        self.iterations += solution.iterations
+        self.setup_seconds += solution.setup_seconds
+        self.solve_seconds += solution.solve_seconds
+
+
+def _finish(
+    problem: Problem,
+    solution: Solution,
+    outcome: tuple[str, str],
+    history: list[MeshIteration],
+    totals: _Totals,
+) -> Solution:
+    """The last pass's solution with the refinement's outcome (status, message), its history
+    and the totals over all passes."""
+    if solution.lam_g is not None and math.isnan(solution.max_defect):
+        solution.max_defect = verify(problem, solution)
+    solution.status, solution.message = outcome
+    solution.mesh_history = history
+    solution.iterations = totals.iterations
+    solution.setup_seconds = totals.setup_seconds
+    solution.solve_seconds = totals.solve_seconds
+    return solution
 
 
 def refine(
@@ -191,73 +293,36 @@ def refine(
     """
     meshes = {phase.name: phase.mesh for phase in problem.phases}
     history: list[MeshIteration] = []
+    totals = _Totals()
     last_errors: dict[str, tuple[Mesh, np.ndarray]] = {}
-    totals = {"iterations": 0, "setup": 0.0, "solve": 0.0}
     solution = previous
-    status, message = (
-        "not_converged",
-        f"mesh not converged after {options.max_mesh_iterations} passes",
-    )
+    outcome = ("not_converged", f"mesh not converged after {options.max_mesh_iterations} passes")
     for index in range(options.max_mesh_iterations):
         solution = solve_on_mesh(problem, options, meshes, previous=solution, check=False)
-        totals["iterations"] += solution.iterations
-        totals["setup"] += solution.setup_seconds
-        totals["solve"] += solution.solve_seconds
+        totals.add(solution)
         if not solution.success:
             history.append(_record(index, solution, math.nan))
-            status, message = solution.status, f"{solution.message} (mesh pass {index})"
+            outcome = (solution.status, f"{solution.message} (mesh pass {index})")
             break
-        errors = segment_errors(problem, solution)
-        violations = segment_violations(problem, solution)
-        max_error = max(float(np.max(e)) for e in errors.values())
-        max_violation = max(float(np.max(v[0])) for v in violations.values())
-        history.append(_record(index, solution, max(max_error, max_violation)))
+        found = PassErrors.of(problem, solution)
+        max_error = found.max_error
+        history.append(_record(index, solution, max(max_error, found.max_violation)))
         if progress is not None:
             progress(history[-1])
-        within = max_error <= options.mesh_tol and max_violation <= options.mesh_tol
         if (
-            within
+            found.within(options.mesh_tol)
             and objective_settled(history, options.objective_tol)
             and verified(problem, solution, options)
         ):
-            status, message = (
-                "optimal",
-                f"{solution.message}; mesh converged to {max_error:.2e} in {index + 1} passes",
-            )
+            message = f"{solution.message}; mesh converged to {max_error:.2e} in {index + 1} passes"
+            outcome = ("optimal", message)
             break
-        if within:
-            meshes = {
-                name: confirmation_mesh(solution.phase(name), errors[name], options)
-                for name in meshes
-            }
-        else:
-            meshes = {
-                name: refine_mesh(
-                    solution.phase(name),
-                    errors[name],
-                    options,
-                    violations=violations[name],
-                    stalled=stalled_segments(
-                        solution.phase(name).mesh, errors[name], last_errors.get(name)
-                    ),
-                )
-                for name in meshes
-            }
-        last_errors = {name: (solution.phase(name).mesh, errors[name]) for name in errors}
-        segments = sum(m.segments for m in meshes.values())
-        nodes = sum(m.total_nodes for m in meshes.values())
-        if segments > options.max_segments or nodes > options.max_nodes:
-            status = "not_converged"
-            message = (
-                f"mesh limit reached: the next mesh would need {segments} segments / {nodes} nodes "
-                f"(limits {options.max_segments} / {options.max_nodes}); error {max_error:.2e}"
-            )
+        meshes = next_meshes(list(meshes), solution, found, options, last_errors)
+        last_errors = {
+            name: (solution.phase(name).mesh, found.errors[name]) for name in found.errors
+        }
+        limit = mesh_limit_message(meshes, options, max_error)
+        if limit is not None:
+            outcome = ("not_converged", limit)
             break
-    if solution.lam_g is not None and math.isnan(solution.max_defect):
-        solution.max_defect = verify(problem, solution)
-    solution.status, solution.message = status, message
-    solution.mesh_history = history
-    solution.iterations = totals["iterations"]
-    solution.setup_seconds = totals["setup"]
-    solution.solve_seconds = totals["solve"]
-    return solution
+    return _finish(problem, solution, outcome, history, totals)
