@@ -70,9 +70,10 @@ def design_command(
     case, options, source, extra = fit_inputs(target, law, "closed-loop", db)
     options = {k: v for k, v in options.items() if k != "mode"} | {"objective": objective}
     if fe is not None:
-        if not fe.is_file():
-            raise InputError("--fe", f"no FE case file {fe}", "give the path of an FE case")
-        options["fe_case"] = str(fe)
+        from workbench.spinweb.fe.case import fe_case_data, fe_case_from_dict
+
+        options["fe_case"] = fe_case_data(fe)  # its content, so an edited file is a new run
+        fe_case_from_dict(options["fe_case"], fe.parent)  # validated before the design
     if front is not None:
         options["front"] = True
     with err.status(f"designing {law} ({objective}) for {source}"):

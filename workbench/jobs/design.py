@@ -4,8 +4,9 @@ Case: a web OCP case (solved here unless ``solve_run_id`` names a stored solve i
 its ``[requirements]`` table sets the limits.  Options: ``law`` (mk, mk-power, mk-modified),
 ``objective`` ("effort": least ∫M² dt; "closeness": nearest the optimal torque history),
 ``design`` (fields of :class:`~workbench.spinweb.design.designer.DesignOptions`), ``front``
-(also compute the trade-off front), ``fe_case`` (an FE case file: check the design on the FE
-web and correct it there, :mod:`workbench.spinweb.design.fe_correction`).
+(also compute the trade-off front), ``fe_case`` (an FE case, as a file path or its parsed dict:
+check the design on the FE web and correct it there,
+:mod:`workbench.spinweb.design.fe_correction`).
 
 Record: status "pass" or "fail" (the confirming event simulation against every requirement),
 metrics effort_ratio, closeness, ``margin_<requirement>`` and the validation metrics of the fit
@@ -73,7 +74,7 @@ def execute(
     if settings["fe_case"]:
         from workbench.spinweb.design.fe_correction import correct_on_fe
 
-        objects["fe"] = correct_on_fe(result, settings["fe_case"], source, progress)
+        objects["fe"] = correct_on_fe(result, reference, settings["fe_case"], progress)
     record = design_record(result, reference, case, options, objects, timings)
     return record, objects
 

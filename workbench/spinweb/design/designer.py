@@ -133,6 +133,12 @@ class DesignResult:
         """One row per requirement of the confirming run."""
         return self.verdicts.to_dataframe()
 
+    def judged_against(self, req: Requirements) -> DesignResult:
+        """This design with its confirming run judged against ``req`` (e.g. the case's own
+        requirements, where the design aimed at moved ones)."""
+        verdicts = evaluate(trajectory_of_simulation(self.run), req)
+        return dataclasses.replace(self, verdicts=verdicts)
+
 
 def _tell(progress: Progress, fraction: float, text: str) -> None:
     if progress is not None:

@@ -1,0 +1,174 @@
+"""A design checked on the FE web and corrected there (thesis §3.4, §5: "M̂ raised if needed").
+
+The designed law drives the FE web of an FE case (its folded web and mesh, the law replaced)
+to the requirements' t_f, and the FE history is judged against the same requirements (the arm
+angle is not in the FE history: those requirements stay with the analytical run).  Where the FE
+run fails, the FE-measured differences of the two models correct the analytical design: the
+design is redone with its target rate moved by the FE's final-rate shortfall
+ω_an(t_f) − ω_FE(t_f) and its ω_min raised by the FE's extra dip, and run on the FE web again,
+until the FE run passes or ``max_runs`` FE runs are spent.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from workbench.spinweb.fe.case import fe_case_data, fe_case_from_dict
+from workbench.spinweb.fe.run import run_case
+from workbench.spinweb.requirements import (
+    Requirements,
+    Verdicts,
+    evaluate,
+    trajectory_of_fe,
+)
+
+from .designer import Designer, DesignResult
+from .families import family
+from .reference import ReferenceTrajectory
+
+Progress = Callable[[float, str], None] | None
+
+
+@dataclass
+class FERun:
+    """One FE run of a law: its parameters, FE verdicts and final and lowest FE rates."""
+
+    parameters: dict[str, float]
+    verdicts: Verdicts
+    omega_final: float
+    omega_min: float
+    status: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "parameters": self.parameters,
+            "verdict": self.verdicts.status,
+            "verdicts": self.verdicts.summary(),
+            "omega_final": self.omega_final,
+            "omega_min": self.omega_min,
+            "status": self.status,
+        }
+
+
+@dataclass
+class FECorrection:
+    """The analytical design, the FE-corrected one, and every FE run between them."""
+
+    analytical: DesignResult
+    corrected: DesignResult
+    runs: list[FERun] = field(default_factory=list)
+
+    @property
+    def final_verdicts(self) -> Verdicts:
+        """The verdicts of the last FE run (what the FE web says of the corrected law)."""
+        return self.runs[-1].verdicts
+
+    @property
+    def passed(self) -> bool:
+        return self.final_verdicts.passed
+
+    @property
+    def message(self) -> str:
+        count = len(self.runs)
+        head = "passes" if self.passed else "fails"
+        return (
+            f"{head} after {count} FE run{'s' if count > 1 else ''}: {self.final_verdicts.message}"
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """Analytical and FE-corrected parameters side by side, with both verdicts."""
+        return {
+            "message": self.message,
+            "verdict": self.final_verdicts.status,
+            "analytical_parameters": self.analytical.parameters,
+            "corrected_parameters": self.corrected.parameters,
+            "analytical_verdict": self.analytical.status,
+            "corrected_analytical_verdict": self.corrected.status,
+            "corrected_analytical_verdicts": self.corrected.verdicts.summary(),
+            "runs": [run.to_dict() for run in self.runs],
+        }
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per FE run: parameters, FE verdict, final and lowest FE rate."""
+        rows = [
+            {
+                **run.parameters,
+                "fe_verdict": run.verdicts.status,
+                "omega_final": run.omega_final,
+                "omega_min": run.omega_min,
+            }
+            for run in self.runs
+        ]
+        return pd.DataFrame(rows)
+
+
+def law_table(result: DesignResult) -> dict[str, Any]:
+    """The ``[law]`` table of a designed law."""
+    return {"name": family(result.law).law_name, **result.fixed, **result.parameters}
+
+
+def fe_case_dict(fe_case: str | Path | Mapping[str, Any]) -> dict[str, Any]:
+    """An FE case as a dict: read from its file, or given as one."""
+    return dict(fe_case) if isinstance(fe_case, Mapping) else fe_case_data(Path(fe_case))
+
+
+def fe_run(fe_case: Mapping[str, Any], result: DesignResult, req: Requirements) -> FERun:
+    """The FE case under the designed law, run to t_f and judged against ``req``."""
+    data = {**fe_case, "law": law_table(result)}
+    case = fe_case_from_dict(data, Path.cwd())
+    run = run_case(case, t_end=req.final_time)
+    history = run.to_dataframe()
+    verdicts = evaluate(trajectory_of_fe(history), req)
+    omega = history["omega"].to_numpy()
+    return FERun(result.parameters, verdicts, float(omega[-1]), float(omega.min()), run.status)
+
+
+def corrected_requirements(
+    req: Requirements, analytical: DesignResult, measured: FERun, moved: Requirements
+) -> Requirements:
+    """``moved`` shifted once more by the FE-measured differences of the last run."""
+    run = analytical.run
+    keep = run.t <= req.final_time
+    omega_an_final = float(np.interp(req.final_time, run.t[keep], run.omega[keep]))
+    shortfall = omega_an_final - measured.omega_final
+    extra_dip = max(0.0, float(run.omega[keep].min()) - measured.omega_min)
+    return dataclasses.replace(
+        moved,
+        omega_f=moved.omega_f + shortfall,
+        omega_min=moved.omega_min + extra_dip,
+    )
+
+
+def correct_on_fe(
+    design: DesignResult,
+    reference: ReferenceTrajectory,
+    fe_case: str | Path | Mapping[str, Any],
+    progress: Progress = None,
+    max_runs: int = 4,
+) -> FECorrection:
+    """Check ``design`` (made on ``reference``) on the FE web of ``fe_case`` and correct it
+    there (module doc)."""
+    req = design.verdicts.requirements
+    fe_case = fe_case_dict(fe_case)
+    current, moved = design, req
+    correction = FECorrection(design, design)
+    for index in range(max_runs):
+        if progress is not None:
+            progress(index / max_runs, f"FE run {index + 1} of at most {max_runs}")
+        measured = fe_run(fe_case, current, req)
+        correction.runs.append(measured)
+        correction.corrected = current
+        if measured.verdicts.passed or index == max_runs - 1:
+            break
+        moved = corrected_requirements(req, current, measured, moved)
+        designer = Designer(current.law, reference, moved)
+        redesigned = designer.design(previous=current.solution)
+        current = redesigned.judged_against(req)
+    return correction
