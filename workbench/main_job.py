@@ -120,11 +120,19 @@ def run_main_job(
     return result
 
 
+def failing_requirements(record: RunRecord) -> str:
+    """The failing measured requirements of a judged run, ";"-joined."""
+    verdicts = record.payload.get("verdicts", {})
+    return ";".join(n for n, v in verdicts.items() if v.get("measured", True) and not v["pass"])
+
+
 def fe_table(result: MainJobResult) -> pd.DataFrame:
-    """One row per fitted law: its FE run's status and figures, and the run ids."""
+    """One row per fitted law: its FE run's status, verdict (failing requirements) and figures,
+    and the run ids."""
     rows = []
     for fit, run in zip(result.fits, result.fe_runs, strict=True):
         row = {"law": fit.payload["law"], "status": run.status}
+        row.update(verdict=run.payload.get("verdict", ""), failing=failing_requirements(run))
         row.update({name: run.metrics.get(name, float("nan")) for name in FE_METRICS})
         row.update({"fe_run_id": run.run_id, "fit_run_id": fit.run_id})
         rows.append(row)
