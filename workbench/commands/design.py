@@ -52,6 +52,12 @@ def design_command(
     front: Annotated[
         Path | None, typer.Option("--front", help="also compute the trade-off front (HTML figure)")
     ] = None,
+    unconstrained: Annotated[
+        bool,
+        typer.Option(
+            "--unconstrained", help="drop the requirements from the design, only judge them"
+        ),
+    ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     db: DbOption = None,
     no_store: NoStoreOption = False,
@@ -76,6 +82,8 @@ def design_command(
         fe_case_from_dict(options["fe_case"], fe.parent)  # validated before the design
     if front is not None:
         options["front"] = True
+    if unconstrained:
+        options["design"] = {"enforce_requirements": False}
     with err.status(f"designing {law} ({objective}) for {source}"):
         launched = launch(
             "design",

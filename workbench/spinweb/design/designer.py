@@ -57,6 +57,9 @@ class DesignOptions(BaseModel):
     confirm_rtol: float = Field(1e-10, gt=0, lt=1e-3, description="event-simulation rtol")
     mesh_tol: float = Field(1e-6, gt=0, lt=1e-2, description="LGL mesh error tolerance")
     max_mesh_iterations: int = Field(8, ge=1, le=30)
+    #: False: the requirements are dropped from the OCP (every slack free at no cost) and only
+    #: judged afterwards: how close the family can come at all (thesis Fig. 4.6).
+    enforce_requirements: bool = True
 
 
 @dataclass
@@ -246,6 +249,8 @@ class Designer:
         started = time.perf_counter()
         _tell(progress, 0.05, f"{self.family.key}: simulated start")
         start = self.start()
+        if not self.options.enforce_requirements:
+            return self.unconstrained(start, previous, progress)
         result: DesignResult | None = None
         share = self.options.backoff
         for round_ in range(self.options.rounds):
@@ -272,6 +277,18 @@ class Designer:
             result = self.diagnose(start, result)
             timings["diagnosis"] = time.perf_counter() - started
         result.timings = timings
+        _tell(progress, 1.0, result.status)
+        return result
+
+    def unconstrained(self, start, previous: Solution | None, progress: Progress) -> DesignResult:
+        """The objective alone, the requirements judged but not imposed."""
+        started = time.perf_counter()
+        ocp = self.ocp(self.req)
+        solution = self.solve(ocp, self.options.objective, start, previous, slack_weights={})
+        theta = self.theta(solution) if solution.success else start[0]
+        result = self.judged(theta, f"{solution.status}, requirements not imposed", 0.0)
+        result.solution = solution if solution.success else None
+        result.timings = {"design": time.perf_counter() - started}
         _tell(progress, 1.0, result.status)
         return result
 
