@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from solvers.base import NLP, STATUSES, Backend, NLPResult, SolverOptions
+from solvers.base import NLP, STATUSES, Backend, NLPOptions, NLPResult
 from solvers.casadi_ipopt import CasadiIpopt
 from solvers.casadi_sqp import CasadiSQP
 from solvers.cyipopt_backend import CyIpopt
@@ -27,7 +27,7 @@ __all__ = [
     "STATUSES",
     "Backend",
     "NLPResult",
-    "SolverOptions",
+    "NLPOptions",
     "BACKENDS",
     "DEFAULT_BACKEND",
     "get_backend",

@@ -1,4 +1,4 @@
-"""The NLP every backend solves, the options, and the result type.
+"""The NLP every backend solves, its options (:class:`NLPOptions`), and the result type.
 
 The transcription (``workbench.ps.transcription``) produces an :class:`NLP` as CasADi (MX)
 expressions: decision vector ``z``, objective ``f(z)``, constraints ``lbg <= g(z) <= ubg``, bounds
@@ -41,17 +41,20 @@ class NLP:
 
 
 @dataclass
-class SolverOptions:
-    """Options common to all backends; ``extra`` is passed through to the backend."""
+class NLPOptions:
+    """Options of one NLP solve, common to all backends (``SolveOptions`` drives the mesh).
 
-    tol: float = 1e-10
+    ``nlp_tol`` is the backend's convergence tolerance (IPOPT ``tol``, sqpmethod ``tol_pr`` and
+    ``tol_du``); ``backend_options`` are passed to the backend as they are."""
+
+    nlp_tol: float = 1e-10
     max_iterations: int = 3000
     verbose: bool = False
     warm_start: bool = False
     #: The start point is a neighbouring optimum (a refinement pass) but without multipliers:
     #: interior-point solvers start with a small barrier and push the point little off its bounds.
     near_optimal_start: bool = False
-    extra: dict[str, Any] = field(default_factory=dict)
+    backend_options: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass
@@ -84,7 +87,7 @@ class Backend(ABC):
         """``None`` if the backend can run here, else why not (missing package, …)."""
 
     @abstractmethod
-    def solve(self, nlp: NLP, options: SolverOptions) -> NLPResult:
+    def solve(self, nlp: NLP, options: NLPOptions) -> NLPResult:
         """Solve ``nlp``; never raise on solver failure, report it in the result's status."""
 
     def failure_result(

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from solvers.base import NLP, Backend, NLPResult, SolverOptions
+from solvers.base import NLP, Backend, NLPOptions, NLPResult
 from solvers.failure import option_error
 
 #: IPOPT return statuses mapped to the common statuses.
@@ -31,9 +31,9 @@ class CasadiIpopt(Backend):
     def unavailable_reason(self) -> str | None:
         return None
 
-    def ipopt_options(self, options: SolverOptions) -> dict:
+    def ipopt_options(self, options: NLPOptions) -> dict:
         ipopt = {
-            "tol": options.tol,
+            "tol": options.nlp_tol,
             "max_iter": options.max_iterations,
             "print_level": 5 if options.verbose else 0,
             "sb": "yes",
@@ -49,10 +49,10 @@ class CasadiIpopt(Backend):
                 warm_start_mult_bound_push=1e-9,
                 mu_init=1e-6,
             )
-        ipopt.update(options.extra)
+        ipopt.update(options.backend_options)
         return ipopt
 
-    def solve(self, nlp: NLP, options: SolverOptions) -> NLPResult:
+    def solve(self, nlp: NLP, options: NLPOptions) -> NLPResult:
         import casadi as ca
 
         start = time.perf_counter()

@@ -22,7 +22,7 @@ from contextlib import contextmanager, nullcontext
 
 import numpy as np
 
-from solvers.base import NLP, Backend, NLPResult, SolverOptions
+from solvers.base import NLP, Backend, NLPOptions, NLPResult
 from solvers.failure import option_error
 
 #: sqpmethod return statuses mapped to the common statuses.
@@ -66,27 +66,27 @@ class CasadiSQP(Backend):
             return "this casadi build lacks the sqpmethod or qpoases plugin"
         return None
 
-    def sqp_options(self, options: SolverOptions) -> dict:
+    def sqp_options(self, options: NLPOptions) -> dict:
         sqp = {
             "qpsol": "qpoases",
             "qpsol_options": {"printLevel": "none", "error_on_fail": False},
             "hessian_approximation": "exact",
             "max_iter": options.max_iterations,
-            "tol_pr": options.tol,
-            "tol_du": options.tol,
+            "tol_pr": options.nlp_tol,
+            "tol_du": options.nlp_tol,
             "print_header": options.verbose,
             "print_iteration": options.verbose,
             "print_status": options.verbose,
             "print_time": False,
             "error_on_fail": False,
         }
-        sqp.update(options.extra)
+        sqp.update(options.backend_options)
         if sqp["hessian_approximation"] == "limited-memory":
             sqp["tol_pr"] = max(sqp["tol_pr"], BFGS_TOL)
             sqp["tol_du"] = max(sqp["tol_du"], BFGS_TOL)
         return sqp
 
-    def solve(self, nlp: NLP, options: SolverOptions) -> NLPResult:
+    def solve(self, nlp: NLP, options: NLPOptions) -> NLPResult:
         import casadi as ca
 
         quiet = nullcontext() if options.verbose else _silenced_stdout()

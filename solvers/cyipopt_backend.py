@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from solvers.base import NLP, Backend, NLPResult, SolverOptions
+from solvers.base import NLP, Backend, NLPOptions, NLPResult
 from solvers.casadi_ipopt import CasadiIpopt
 from solvers.ipopt_status import status_of_code
 from solvers.nlp_derivatives import NLPDerivatives, fixed_variable_multipliers
@@ -62,7 +62,7 @@ class CyIpopt(Backend):
             return f"cannot import cyipopt ({error}); install it with 'make setup'"
         return None
 
-    def solve(self, nlp: NLP, options: SolverOptions) -> NLPResult:
+    def solve(self, nlp: NLP, options: NLPOptions) -> NLPResult:
         reason = self.unavailable_reason()
         if reason:
             return self.unavailable_result(nlp, reason)

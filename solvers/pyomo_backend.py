@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from solvers.base import NLP, Backend, NLPResult, SolverOptions
+from solvers.base import NLP, Backend, NLPOptions, NLPResult
 from solvers.casadi_ipopt import CasadiIpopt
 from solvers.ipopt_status import status_of_code
 from solvers.nlp_derivatives import fixed_variable_multipliers
@@ -39,7 +39,7 @@ class PyomoCyIpopt(Backend):
             return "Pyomo's cyipopt interface cannot import cyipopt; install it with 'make setup'"
         return None
 
-    def solve(self, nlp: NLP, options: SolverOptions) -> NLPResult:
+    def solve(self, nlp: NLP, options: NLPOptions) -> NLPResult:
         reason = self.unavailable_reason()
         if reason:
             return self.unavailable_result(nlp, reason)

@@ -9,6 +9,7 @@ exits with :attr:`ExitStatus.BAD_INPUT` or :attr:`ExitStatus.SYSTEM_FAILURE`.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from enum import IntEnum
 from typing import Any
 
@@ -45,33 +46,50 @@ class StoreError(SystemFailure):
     """The results store could not be written or read; nothing stored before was changed."""
 
 
+UNKNOWN_KEY_FIX = "remove it or check its spelling (extra keys are errors)"
+#: Location parts pydantic adds for union members and validators (not keys of the input).
+_TYPE_TAGS = frozenset({"bool", "int", "float", "str", "none"})
+
+
 def input_error_from(
-    error: Any, where: str, fix: str | None = None, known: tuple[str, ...] = ()
+    error: Any,
+    where: str,
+    fix: str | None = None,
+    known: Iterable[str] = (),
+    separator: str = ".",
 ) -> InputError:
     """The one-line :class:`InputError` for the first problem of a pydantic ``ValidationError``.
 
-    The field path is appended to ``where`` (``where.field``, list items as ``[i]``); a message
-    from a model validator may start with ``"field: "`` to name its field; an unknown field names
-    ``known`` as the fix."""
+    The line names ``where`` and the field (``where.field``, or ``where: field`` with
+    ``separator=": "``; list items as ``[i]``) and the value given.  A model validator names its
+    field by starting its message with ``"field: "``; an unknown key gets ``known`` as its fix."""
     first = error.errors()[0]
     field = field_path(first["loc"])
     message = first["msg"].removeprefix("Value error, ")
-    if not field:
+    if first["type"] == "extra_forbidden":
+        names = ", ".join(known)
+        message, fix = "unknown key", f"use one of {names}" if names else UNKNOWN_KEY_FIX
+    elif not field:
         head, sep, rest = message.partition(": ")
-        field, message = (head, rest) if sep and head.isidentifier() else ("", message)
-    elif first["type"] == "extra_forbidden":
-        message, fix = "unknown field", (f"use one of {', '.join(known)}" if known else fix)
+        if sep and head.replace(".", "_").isidentifier():
+            field, message = head, rest
     elif first["type"] != "missing":
         message = f"{message} (got {first.get('input')!r})"
-    return InputError(f"{where}.{field}" if field else where, message, fix)
+    return InputError(f"{where}{separator}{field}" if field else where, message, fix)
 
 
-def field_path(location: tuple) -> str:
-    """``("phase", 0, "states")`` as ``"phase[0].states"`` (validator-function parts dropped)."""
+def field_path(location: Iterable) -> str:
+    """``("phase", 0, "states")`` as ``"phase[0].states"``, without pydantic's union and
+    validator tags (``float``, ``IntervalSpec``, ``function-after[...]``, ``tuple[...]``)."""
     text = ""
     for part in location:
         if isinstance(part, int):
             text += f"[{part}]"
-        elif not str(part).startswith("function"):
+        elif not _is_tag(str(part)):
             text += f".{part}" if text else str(part)
     return text
+
+
+def _is_tag(part: str) -> bool:
+    camel_case = part[:1].isupper() and "_" not in part and not part.isupper()
+    return part in _TYPE_TAGS or "[" in part or part.startswith("function") or camel_case

@@ -43,6 +43,11 @@ def _write(tmp_path, text: str) -> Path:
             ["objective.mayer", "unknown state 'z'"],
         ),
         (("[phase.dynamics]", "[phase.dynamics\n"), ["not valid TOML"]),
+        (
+            ("reference_tol = 1e-8", "tolerance = 1e-8"),
+            ["reference.tolerance", "now reference_tol"],
+        ),
+        (("mesh_tol = 1e-8", "mesh_tol = -1.0"), ["solver.mesh_tol", "greater than 0", "-1.0"]),
     ],
 )
 def test_bad_input_names_file_and_field(tmp_path, edit, expected):

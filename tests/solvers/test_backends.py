@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from solvers import BACKENDS, SolverOptions
+from solvers import BACKENDS, NLPOptions
 from workbench.mathns import casadi_namespace
 from workbench.ocp.casefile import load_case
 from workbench.ocp.model import Mesh, Problem
@@ -174,7 +174,7 @@ def test_pyomo_namespace_matches_casadi_in_value_and_derivative(name, args):
 @pytest.mark.parametrize("backend", ALTERNATIVES)
 def test_an_iteration_limit_reports_not_converged(backend):
     nlp = nlp_of(benchmark("brachistochrone"))
-    result = BACKENDS[backend].solve(nlp, SolverOptions(max_iterations=2))
+    result = BACKENDS[backend].solve(nlp, NLPOptions(max_iterations=2))
     assert result.status == "not_converged"
     assert "Maximum_Iterations_Exceeded" in result.message
     assert result.iterations == 2
@@ -197,7 +197,7 @@ def test_cyipopt_reports_a_locally_infeasible_problem():
         np.array([1.0, np.inf]),
         np.zeros(2),
     )
-    result = BACKENDS["cyipopt"].solve(nlp, SolverOptions())
+    result = BACKENDS["cyipopt"].solve(nlp, NLPOptions())
     assert result.status == "infeasible"
     assert "Infeasible_Problem_Detected" in result.message
 
@@ -222,5 +222,5 @@ def test_pyomo_without_the_compiled_asl_library_is_unavailable(monkeypatch):
     monkeypatch.setattr(AmplInterface, "available", classmethod(lambda cls: False))
     reason = BACKENDS["pyomo"].unavailable_reason()
     assert "pynumero_ASL" in reason and "make setup" in reason
-    result = BACKENDS["pyomo"].solve(nlp_of(benchmark("hager")), SolverOptions())
+    result = BACKENDS["pyomo"].solve(nlp_of(benchmark("hager")), NLPOptions())
     assert result.status == "error" and "unavailable" in result.message

@@ -39,7 +39,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 from workbench.jobs import job_inputs, job_module, load_job
 from workbench.store import run_key
 
@@ -177,10 +177,7 @@ def _validated_file(data: dict, where: str) -> SweepFile:
     try:
         return SweepFile(**data)
     except ValidationError as error:
-        first = error.errors()[0]
-        field = ".".join(str(part) for part in first["loc"] if not str(part).startswith("function"))
-        message = first["msg"].removeprefix("Value error, ")
-        raise InputError(f"{where}: {field}" if field else where, message) from None
+        raise input_error_from(error, where, separator=": ") from None
 
 
 def _check_parameters(command: str, base: dict, source: str, axes, where: str) -> None:

@@ -30,7 +30,7 @@ def benchmark_table() -> tuple[Table, bool]:
         "objective",
         "reference",
         "error",
-        "tolerance",
+        "reference_tol",
         "segments",
         "nodes",
         "seconds",
@@ -44,7 +44,7 @@ def benchmark_table() -> tuple[Table, bool]:
         seconds = time.perf_counter() - start
         reference = spec.reference
         error = reference.error(solution.objective)
-        ok = solution.status == "optimal" and error <= reference.tolerance
+        ok = solution.status == "optimal" and error <= reference.reference_tol
         all_ok &= ok
         table.add_row(
             problem.name,
@@ -52,7 +52,7 @@ def benchmark_table() -> tuple[Table, bool]:
             f"{solution.objective:.10g}",
             f"{reference.objective:.10g}",
             f"{error:.1e}",
-            f"{reference.tolerance:.0e}" + (" abs" if reference.absolute else " rel"),
+            f"{reference.reference_tol:.0e}" + (" abs" if reference.absolute else " rel"),
             str(sum(p.mesh.segments for p in solution.phases)),
             str(sum(p.mesh.total_nodes for p in solution.phases)),
             f"{seconds:.2f}",

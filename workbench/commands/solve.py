@@ -42,8 +42,8 @@ def register(app: typer.Typer) -> None:
     def solve_command(
         case: Path = typer.Argument(..., help="TOML case file"),
         solver: str = typer.Option("ipopt", help=f"NLP backend: {', '.join(BACKENDS)}"),
-        tol: float | None = typer.Option(
-            None, help="mesh refinement tolerance (scaled state error)"
+        mesh_tol: float | None = typer.Option(
+            None, "--mesh-tol", help="mesh refinement tolerance (scaled re-integration error)"
         ),
         refine: bool = typer.Option(
             True, help="refine the mesh (--no-refine: solve the declared mesh)"
@@ -70,7 +70,7 @@ def register(app: typer.Typer) -> None:
             launched = launch(
                 "solve",
                 case,
-                {"solver": solver, "tol": tol, "refine": refine},
+                {"solver": solver, "mesh_tol": mesh_tol, "refine": refine},
                 db=db,
                 store=not no_store,
                 force=force,

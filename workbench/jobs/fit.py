@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 from workbench.store import RunRecord
 
 from .common import checked_options
@@ -68,8 +68,7 @@ def execute(
     try:
         closed_loop = ClosedLoopOptions(**settings["closed_loop"])
     except ValidationError as error:
-        first = error.errors()[0]
-        raise InputError(f"fit options.closed_loop.{first['loc'][0]}", first["msg"]) from None
+        raise input_error_from(error, "fit options.closed_loop") from None
     timings: dict[str, float] = {}
     if reference is None:
         reference = _reference(case, source, settings, timings)

@@ -5,8 +5,8 @@ Which law: ``parameters`` (free parameters by name) if given; else a stored fit 
 law; else the web OCP case is solved and the law fitted (``mode``).  Options also take
 ``samples``, ``seed`` and every field of
 :class:`~workbench.spinweb.design.robustness.RobustnessOptions`, plus ``target`` and
-``safety_margin`` of the design aid.  Payload: law, parameters, success_rate, ci95, reversal_rate, margins
-{"delay", "scale"}, design (the recommended M̂), uncertainty.
+``safety_margin`` of the design aid.  Payload: law, parameters, success_rate, ci95,
+reversal_rate, margins {"delay", "scale"}, design (the recommended M̂), uncertainty.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 from workbench.store import RunRecord
 
 from .common import checked_options
@@ -101,11 +101,7 @@ def execute(
             samples=settings["samples"], seed=settings["seed"], **settings["robustness"]
         )
     except ValidationError as error:
-        first = error.errors()[0]
-        field = ".".join(str(p) for p in first["loc"])
-        raise InputError(
-            f"robust options.{field}", f"{first['msg']} (got {first['input']!r})"
-        ) from None
+        raise input_error_from(error, "robust options") from None
     timings: dict[str, float] = {}
     law, reference = _law_and_reference(case, source, settings, timings)
     started = time.perf_counter()

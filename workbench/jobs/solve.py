@@ -1,6 +1,6 @@
 """The solve job: an optimal-control case (a web OCP case or a generic/benchmark case file).
 
-Options: ``solver`` (NLP backend), ``tol`` (mesh tolerance, None = the case's), ``refine``.
+Options: ``solver`` (NLP backend), ``mesh_tol`` (mesh tolerance, None = the case's), ``refine``.
 A warm start passes ``previous=`` a neighbouring :class:`~workbench.ps.solution.Solution`.
 """
 
@@ -16,7 +16,7 @@ from workbench.store.keys import json_safe
 
 from .common import checked_options, scalar_metrics
 
-OPTIONS = {"solver": "ipopt", "tol": None, "refine": True}
+OPTIONS = {"solver": "ipopt", "mesh_tol": None, "refine": True}
 METRICS = ("objective", "iterations", "solve_seconds", "setup_seconds", "max_defect")
 
 
@@ -61,8 +61,8 @@ def solve_options(loaded: LoadedOCP, settings: dict, verbose: bool):
 
     values = loaded.solver.options()
     values.update(solver=settings["solver"], refine=bool(settings["refine"]), verbose=verbose)
-    if settings["tol"] is not None:
-        values["mesh_tol"] = float(settings["tol"])
+    if settings["mesh_tol"] is not None:
+        values["mesh_tol"] = float(settings["mesh_tol"])
     return SolveOptions(**values)
 
 

@@ -16,12 +16,14 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 from workbench.mathns import NUMPY
 from workbench.ocp.model import Bound, Constraint, Mesh, Phase, PhaseTime, Problem, Variable
 from workbench.ocp.parse import parse_expression
 
 Number = float | str
+#: Case-file keys that were renamed, (table, old key) -> new key: an old key is a one-line error.
+RENAMED_KEYS = {("reference", "tolerance"): "reference_tol"}
 
 
 class _Strict(BaseModel):
@@ -88,16 +90,17 @@ class LinkageSpec(_Strict):
 
 
 class ReferenceSpec(_Strict):
-    """A published optimum to compare with (benchmarks); relative tolerance unless ``absolute``."""
+    """A published optimum to compare with (benchmarks): ``reference_tol`` bounds the error of
+    the solved objective, relative unless ``absolute``."""
 
     objective: float
-    tolerance: float
+    reference_tol: float = Field(gt=0)
     absolute: bool = False
     source: str
     note: str | None = None
 
     def error(self, objective: float) -> float:
-        """The error of ``objective`` in the sense of ``tolerance``."""
+        """The error of ``objective`` in the sense of ``reference_tol``."""
         difference = abs(objective - self.objective)
         return difference if self.absolute else difference / max(abs(self.objective), 1e-300)
 
@@ -132,18 +135,6 @@ class CaseSpec(_Strict):
     linkage: list[LinkageSpec] = []
     reference: ReferenceSpec | None = None
     solver: SolverSpec = SolverSpec()
-
-
-def _location(loc: tuple) -> str:
-    parts = []
-    for item in loc:
-        if isinstance(item, int):
-            parts[-1] = f"{parts[-1]}[{item}]" if parts else f"[{item}]"
-        elif item not in {"float", "str", "IntervalSpec", "TimeSpec"} and not str(item).startswith(
-            "tuple"
-        ):
-            parts.append(str(item))
-    return ".".join(parts) or "file"
 
 
 class _Builder:
@@ -320,11 +311,13 @@ class _Builder:
 
 def load_case_data(data: dict[str, Any], source: str = "case") -> tuple[Problem, CaseSpec]:
     """Validate parsed TOML data and build the problem (``source`` names it in messages)."""
+    for (table, old), new in RENAMED_KEYS.items():
+        if old in data.get(table, {}):
+            raise InputError(f"{source}: {table}.{old}", f"this key is now {new}", "rename it")
     try:
         spec = CaseSpec.model_validate(data)
     except ValidationError as error:
-        first = error.errors()[0]
-        raise InputError(f"{source}: {_location(first['loc'])}", first["msg"].lower()) from None
+        raise input_error_from(error, source, separator=": ") from None
     return _Builder(spec, source).build(), spec
 
 

@@ -8,7 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from solvers import DEFAULT_BACKEND, SolverOptions, get_backend
+from solvers import DEFAULT_BACKEND, NLPOptions, get_backend
+from workbench.errors import InputError
 from workbench.ocp.model import Mesh, Problem
 from workbench.ps.decode import decode_phase
 from workbench.ps.guess import initial_values, phase_guesses
@@ -19,7 +20,12 @@ from workbench.ps.verify import verify
 
 @dataclass
 class SolveOptions:
-    """How to solve: backend, NLP tolerance, guess, refinement and its limits."""
+    """How to solve: backend and its :class:`~solvers.base.NLPOptions` (``nlp_tol``,
+    ``max_iterations``, ``verbose``, ``backend_options``), guess, refinement and its limits.
+
+    ``mesh_tol`` is the refinement's tolerance on the scaled re-integration error; ``nlp_tol``
+    the backend's convergence tolerance.  Out-of-range values raise a one-line InputError.
+    """
 
     solver: str = DEFAULT_BACKEND
     nlp_tol: float = 1e-10
@@ -38,6 +44,22 @@ class SolveOptions:
     max_degree: int = 14
     #: Passed to the backend as is (IPOPT options for ``ipopt``, sqpmethod options for ``sqp``).
     backend_options: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        positive = ("nlp_tol", "mesh_tol", "objective_tol", "max_iterations")
+        positive += ("max_mesh_iterations", "max_segments", "max_nodes")
+        for name in positive:
+            value = getattr(self, name)
+            if value is not None and not value > 0:
+                raise InputError(
+                    f"SolveOptions.{name}", f"must be positive (got {value!r})", "give a number > 0"
+                )
+        if not 1 <= self.min_degree <= self.max_degree:
+            raise InputError(
+                "SolveOptions.min_degree",
+                f"{self.min_degree} with max_degree {self.max_degree}",
+                "need 1 <= min_degree <= max_degree",
+            )
 
 
 def solve_on_mesh(
@@ -59,16 +81,14 @@ def solve_on_mesh(
     backend = get_backend(options.solver)
     reason = backend.unavailable_reason()
     nlp = tr.nlp(values0)
-    solver_options = SolverOptions(
-        tol=options.nlp_tol,
+    nlp_options = NLPOptions(
+        nlp_tol=options.nlp_tol,
         max_iterations=options.max_iterations,
         verbose=options.verbose,
         near_optimal_start=previous is not None and previous.success,
-        extra=dict(options.backend_options),
+        backend_options=dict(options.backend_options),
     )
-    result = (
-        backend.unavailable_result(nlp, reason) if reason else backend.solve(nlp, solver_options)
-    )
+    result = backend.unavailable_result(nlp, reason) if reason else backend.solve(nlp, nlp_options)
     if not np.all(np.isfinite(result.z)):
         values, lam_g = values0, None
     else:

@@ -7,8 +7,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from workbench.errors import InputError
 from workbench.ocp.model import Mesh
 from workbench.ps.lgl import lgl_rule
+
+#: Relative slack for times at the ends of a phase (t0 + (tf - t0) * 1 may round past tf).
+ROUNDING = 1e-12
 
 
 @dataclass
@@ -52,9 +56,26 @@ class PhaseSolution:
         return np.clip(k, 0, self.mesh.segments - 1)
 
     def interpolate(self, t: np.ndarray | float) -> dict[str, np.ndarray]:
-        """States and controls at times ``t`` from each segment's LGL polynomial."""
+        """States, controls and, when estimated, costates (``costate_<state>``) at times ``t``,
+        each from its segment's Lagrange polynomial through the LGL node values (barycentric
+        form, :func:`~workbench.ps.lgl.barycentric_matrix`).  Times outside [t0, tf] by more
+        than rounding raise InputError."""
         t = np.atleast_1d(np.asarray(t, float))
-        out = np.empty((len(self.state_names) + len(self.control_names), len(t)))
+        slack = ROUNDING * max(abs(self.t0), abs(self.tf), self.tf - self.t0)
+        outside = ~((t >= self.t0 - slack) & (t <= self.tf + slack))
+        if np.any(outside):
+            raise InputError(
+                f"phase {self.name}",
+                f"time {t[outside][0]!r} is outside [{self.t0!r}, {self.tf!r}]",
+                "interpolate within the phase",
+            )
+        names = self.state_names + self.control_names
+        blocks = [self.states, self.controls]
+        if self.costates is not None:
+            names = names + [f"costate_{name}" for name in self.state_names]
+            blocks.append(self.costates)
+        values = np.vstack(blocks)
+        out = np.empty((len(values), len(t)))
         k_of_t = self.segment_of(t)
         for k in np.unique(k_of_t):
             rows = k_of_t == k
@@ -62,10 +83,7 @@ class PhaseSolution:
             s = (t[rows] - self.t0) / (self.tf - self.t0)
             tau = np.clip(2.0 * (s - a) / (b - a) - 1.0, -1.0, 1.0)
             matrix = lgl_rule(self.mesh.degrees[k]).interpolation_matrix(tau)
-            nx = len(self.state_names)
-            out[:nx, rows] = self.states[:, self.segment_nodes[k]] @ matrix.T
-            out[nx:, rows] = self.controls[:, self.segment_nodes[k]] @ matrix.T
-        names = self.state_names + self.control_names
+            out[:, rows] = values[:, self.segment_nodes[k]] @ matrix.T
         return {name: out[i] for i, name in enumerate(names)}
 
     def dataframe(self) -> pd.DataFrame:
@@ -126,10 +144,12 @@ class Solution:
         return self.status == "optimal"
 
     def phase(self, name: str) -> PhaseSolution:
+        """The phase called ``name``; KeyError naming the known phases otherwise."""
         for phase in self.phases:
             if phase.name == name:
                 return phase
-        raise KeyError(name)
+        known = ", ".join(phase.name for phase in self.phases) or "none"
+        raise KeyError(f"no phase {name!r} in the solution of {self.problem}; known: {known}")
 
     def hamiltonian_variation(self) -> float:
         """Largest spread of H = L + λᵀf along a phase, relative to the largest of the terms it

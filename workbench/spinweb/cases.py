@@ -29,7 +29,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 from workbench.laws import LAWS, FeedbackLaw, law_from_table
 from workbench.laws.registry import law_fields
 from workbench.sim.options import SimulationOptions
@@ -72,12 +72,7 @@ def _validated(cls: type[BaseModel], table: Mapping[str, Any], where: str) -> An
     try:
         return cls(**table)
     except ValidationError as error:
-        first = error.errors()[0]
-        field = ".".join(str(part) for part in first["loc"])
-        message = first["msg"].removeprefix("Value error, ")
-        if not field:
-            field, _, message = message.partition(": ")
-        raise InputError(f"{where}.{field}" if field else where, message) from None
+        raise input_error_from(error, where, known=cls.model_fields) from None
 
 
 def model_section_from_table(table: Mapping[str, Any]) -> ModelSection:

@@ -16,7 +16,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 
 from .patterns import FoldingPattern, get_pattern
 
@@ -181,19 +181,5 @@ def web_parameters_from_table(
     try:
         return WebParameters(**values)
     except ValidationError as error:
-        first = error.errors()[0]
-        field = ".".join(str(part) for part in first["loc"])
-        message = first["msg"].removeprefix("Value error, ")
-        if first["type"] == "extra_forbidden":
-            known = ", ".join(WebParameters.model_fields)
-            raise InputError(
-                f"{where}.{field}", "unknown parameter", f"use one of {known}"
-            ) from None
-        if not field:
-            field_name, _, rest = message.partition(": ")
-            raise InputError(f"{where}.{field_name}", rest or message) from None
-        raise InputError(
-            f"{where}.{field}",
-            f"{message} (got {first.get('input')!r})",
-            "give a physical value in SI units",
-        ) from None
+        fix = "give a physical value in SI units"
+        raise input_error_from(error, where, fix, WebParameters.model_fields) from None

@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from workbench.errors import InputError
+from workbench.errors import input_error_from
 from workbench.spinweb.cases import PhysicsCase, apply_overrides, case_from_dict, read_case_file
 from workbench.spinweb.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
@@ -84,13 +84,8 @@ def fe_section(table: Mapping[str, Any]) -> FESection:
     try:
         return FESection(**table)
     except ValidationError as error:
-        first = error.errors()[0]
-        field = ".".join(str(part) for part in first["loc"])
-        raise InputError(
-            f"[fe].{field}",
-            f"{first['msg']} (got {first.get('input')!r})",
-            f"valid keys: {', '.join(FESection.model_fields)}",
-        ) from None
+        fix = f"valid keys: {', '.join(FESection.model_fields)}"
+        raise input_error_from(error, "[fe]", fix, FESection.model_fields) from None
 
 
 def fe_case_data(
