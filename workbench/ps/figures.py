@@ -35,13 +35,12 @@ def _title(kind: str, name: str) -> str:
 
 
 def _curve(phase, kind: str, name: str) -> tuple[np.ndarray, np.ndarray, str]:
-    """x, y and trace mode of one phase's row (dense polynomial for states and controls)."""
-    if kind in ("state", "control"):
+    """x, y and trace mode of one phase's row (dense LGL polynomial for states, controls and
+    costates; the others at the nodes)."""
+    if kind in ("state", "control", "costate"):
         t = np.linspace(phase.t0, phase.tf, DENSE_PER_NODE * phase.mesh.total_nodes)
-        return t, phase.interpolate(t)[name], "lines"
+        return t, phase.interpolate(t)[f"costate_{name}" if kind == "costate" else name], "lines"
     t = phase.node_time
-    if kind == "costate":
-        return t, phase.costates[phase.state_names.index(name)], "lines+markers"
     if kind == "switching":
         return t, phase.switching[phase.control_names.index(name)], "lines+markers"
     return t, phase.hamiltonian, "lines+markers"
