@@ -1,7 +1,8 @@
 """Forward simulation: hybrid models switched by events, results, batches.
 
 :func:`~workbench.sim.simulate.simulate` integrates one run with ``solve_ivp`` and regime
-events; :func:`~workbench.sim.batch.run_batch` integrates many runs at once (vectorised).
+events; :func:`~workbench.sim.lanes.run_lanes` integrates many runs at once (vectorised, with
+pluggable steppers), e.g. :func:`~workbench.sim.batch.run_batch` under a feedback law.
 """
 
 from .hybrid import Guard, HybridModel, Regime

@@ -25,10 +25,10 @@ from .hybrid import Guard, HybridModel, Regime
 from .options import SimulationOptions
 from .result import SimulationEvent, SimulationResult
 from .scalar_math import SCALAR
+from .status import STATUS_RANK
 from .torque_chain import History, TorqueChain
 
 _NUMERIC_ERRORS = (ArithmeticError, ValueError)
-_RANK = {"ok": 0, "recoiled": 1, "hub_reversed": 2, "diverged": 3}
 
 
 @dataclass
@@ -194,7 +194,7 @@ class _Run:
 
     def _raise_status(self, status: str) -> None:
         """Keep the most severe status: diverged > hub_reversed > recoiled > ok."""
-        if _RANK[status] > _RANK[self.status]:
+        if STATUS_RANK[status] > STATUS_RANK[self.status]:
             self.status = status
 
     def _record_reversals(self, times: np.ndarray) -> None:
