@@ -15,7 +15,7 @@ from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
 
 
-def _fit_inputs(target: str, law: str, mode: str, db: str | None):
+def fit_inputs(target: str, law: str, mode: str, db: str | None):
     """(case dict, options, source, extra) for a .toml case path or a stored solve run id."""
     from workbench.ocp.casefile import read_toml
 
@@ -75,7 +75,7 @@ def fit_command(
     family(law)
     if mode not in MODES:
         raise InputError("--mode", f"unknown mode {mode!r}", f"use one of {', '.join(MODES)}")
-    case, options, source, extra = _fit_inputs(target, law, mode, db)
+    case, options, source, extra = fit_inputs(target, law, mode, db)
     with err.status(f"fitting {law} ({mode}) to {source}"):
         launched = launch(
             "fit",

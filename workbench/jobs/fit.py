@@ -39,7 +39,8 @@ def _check_model(case: dict, law: str) -> None:
         )
 
 
-def _reference(case: dict, source: str, settings: dict, timings: dict):
+def load_reference(case: dict, source: str, settings: dict, timings: dict):
+    """The reference trajectory: the stored solve ``solve_run_id``, else the case solved."""
     from workbench.spinweb.design.pipeline import reference_from_case
     from workbench.spinweb.design.reference import from_record
 
@@ -71,7 +72,7 @@ def execute(
         raise input_error_from(error, "fit options.closed_loop") from None
     timings: dict[str, float] = {}
     if reference is None:
-        reference = _reference(case, source, settings, timings)
+        reference = load_reference(case, source, settings, timings)
     outcome = fit_law(reference, settings["law"], settings["mode"], closed_loop, progress, timings)
     record = fit_record(outcome, case, options, timings)
     return record, {"outcome": outcome}
