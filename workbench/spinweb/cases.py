@@ -12,6 +12,7 @@ Schema (every section optional, unknown keys rejected)::
                   [law.delay] delay, [law.saturation] lower/upper, [law.rate_limit] max_rate,
                   time_constant; a tabulated law may give file = "torque.csv" (columns t, torque)
     [simulation]  SimulationOptions fields (t_end, rtol, stop_on_hub_reversal, ...)
+    [requirements] the design requirements (:mod:`workbench.spinweb.requirements`)
 
 :func:`model_section_from_table` and :func:`~workbench.spinweb.parameters.web_parameters_from_table`
 are reusable by other case formats (the optimal-control cases).
@@ -38,8 +39,9 @@ from workbench.sim.simulate import simulate
 
 from .models import MODELS, hub_coiled_initial_state, spool_initial_state
 from .parameters import WebParameters, parameter_sources, web_parameters_from_table
+from .requirements import Requirements, requirements_from_table
 
-SECTIONS = ("case", "model", "parameters", "initial", "law", "simulation")
+SECTIONS = ("case", "model", "parameters", "initial", "law", "simulation", "requirements")
 
 
 class ModelSection(BaseModel):
@@ -91,6 +93,7 @@ class PhysicsCase:
     initial: InitialSection
     law: FeedbackLaw
     simulation: SimulationOptions
+    requirements: Requirements
 
     def initial_state(self, parameters: WebParameters | None = None) -> tuple[list[float], str]:
         """(x0, regime) for this case's (or the given, e.g. dispersed) parameters."""
@@ -139,6 +142,7 @@ def case_from_dict(data: Mapping[str, Any], base: Path | None = None) -> Physics
     defaults = {"omega_0": parameters.omega_0, "omega_f": parameters.omega_f}
     law = law_from_table(law_table, defaults)
     simulation = _validated(SimulationOptions, data.get("simulation", {}), "[simulation]")
+    requirements = requirements_from_table(data.get("requirements"), parameters)
     return PhysicsCase(
         name=meta.name,
         model=model,
@@ -147,6 +151,7 @@ def case_from_dict(data: Mapping[str, Any], base: Path | None = None) -> Physics
         initial=initial,
         law=law,
         simulation=simulation,
+        requirements=requirements,
     )
 
 
