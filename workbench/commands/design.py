@@ -36,6 +36,8 @@ def _print(summary: dict) -> None:
             f"  {word:4} {name:22} value {verdict['value']:.6g} {verdict['unit']}, "
             f"limit {verdict['limit']:.6g}, margin {verdict['margin']:.3g}"
         )
+    if summary.get("robust"):
+        typer.echo(f"robust: {summary['robust']['message']}")
     if summary.get("fe"):
         typer.echo(f"FE web: {summary['fe']['message']}")
 
@@ -52,6 +54,13 @@ def design_command(
     front: Annotated[
         Path | None, typer.Option("--front", help="also compute the trade-off front (HTML figure)")
     ] = None,
+    robust: Annotated[
+        float | None,
+        typer.Option("--robust", help="pass with this probability under the uncertainty set"),
+    ] = None,
+    samples: Annotated[
+        int, typer.Option("--samples", help="Monte-Carlo samples of --robust")
+    ] = 1000,
     unconstrained: Annotated[
         bool,
         typer.Option(
@@ -82,6 +91,8 @@ def design_command(
         fe_case_from_dict(options["fe_case"], fe.parent)  # validated before the design
     if front is not None:
         options["front"] = True
+    if robust is not None:
+        options["robust"] = {"probability": robust, "samples": samples}
     if unconstrained:
         options["design"] = {"enforce_requirements": False}
     with err.status(f"designing {law} ({objective}) for {source}"):
@@ -114,6 +125,7 @@ def design_command(
         "closeness": record.metrics.get("closeness"),
         "bindings": payload["bindings"],
         "fe": payload.get("fe"),
+        "robust": payload.get("robust"),
         "run_id": record.run_id,
     }
     if front is not None:

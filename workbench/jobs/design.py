@@ -4,8 +4,10 @@ Case: a web OCP case (solved here unless ``solve_run_id`` names a stored solve i
 its ``[requirements]`` table sets the limits.  Options: ``law`` (mk, mk-power, mk-modified),
 ``objective`` ("effort": least ∫M² dt; "closeness": nearest the optimal torque history),
 ``design`` (fields of :class:`~workbench.spinweb.design.designer.DesignOptions`), ``front``
-(also compute the trade-off front), ``fe_case`` (an FE case, as a file path or its parsed dict:
-check the design on the FE web and correct it there,
+(also compute the trade-off front), ``robust`` (fields of
+:class:`~workbench.spinweb.design.robust_design.RobustDesignOptions`: the least-effort design
+that passes with probability ≥ p under the Monte-Carlo uncertainty set), ``fe_case`` (an FE
+case, as a file path or its parsed dict: check the design on the FE web and correct it there,
 :mod:`workbench.spinweb.design.fe_correction`).
 
 Record: status "pass" or "fail" (the confirming event simulation against every requirement),
@@ -32,6 +34,7 @@ OPTIONS = {
     "design": {},
     "front": False,
     "fe_case": None,
+    "robust": None,
 }
 
 
@@ -44,6 +47,19 @@ def _design_options(settings: dict):
         return DesignOptions(objective=settings["objective"], **settings["design"])
     except ValidationError as error:
         raise input_error_from(error, "design options") from None
+
+
+def _robust(settings: dict, reference, requirements, design_options, progress):
+    from pydantic import ValidationError
+
+    from workbench.spinweb.design.robust_design import RobustDesignOptions, robust_design
+
+    try:
+        options = RobustDesignOptions(**settings["robust"])
+    except ValidationError as error:
+        raise input_error_from(error, "design options.robust") from None
+    law = settings["law"]
+    return robust_design(law, reference, requirements, options, design_options, progress)
 
 
 def execute(
@@ -65,8 +81,14 @@ def execute(
     timings: dict[str, float] = {}
     if reference is None:
         reference = load_reference(case, source, settings, timings)
-    result = design_law(reference, settings["law"], requirements, design_options, progress)
-    objects: dict[str, Any] = {"design": result, "reference": reference}
+    if settings["robust"] is not None:
+        robust = _robust(settings, reference, requirements, design_options, progress)
+        result = robust.chosen.design
+        objects: dict[str, Any] = {"robust": robust}
+    else:
+        result = design_law(reference, settings["law"], requirements, design_options, progress)
+        objects = {}
+    objects.update(design=result, reference=reference)
     if settings["front"]:
         objects["front"] = trade_off_front(
             settings["law"], reference, requirements, design_options, progress

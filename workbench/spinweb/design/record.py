@@ -63,16 +63,24 @@ def design_record(
         payload["front"] = objects["front"].to_dict(orient="records")
         trajectories["front"] = objects["front"]
     message = result.message
+    status = verdicts.status
+    robust = objects.get("robust")
+    if robust is not None:
+        payload["robust"] = robust.summary()
+        trajectories["robust_steps"] = robust.to_dataframe()
+        status = "pass" if robust.status == "pass" and status == "pass" else "fail"
+        payload["verdict"] = status
+        message += f"; robust: {robust.message}"
     if fe is not None:
         payload["fe"] = fe.summary()
-        payload["verdict"] = verdicts.status
+        payload["verdict"] = status
         message += f"; FE web: {fe.message}"
     return RunRecord(
         kind="design",
         case_name=reference.case_name,
         case=dict(case),
         options=dict(options),
-        status=verdicts.status,
+        status=status,
         message=message,
         metrics={k: v for k, v in metrics.items() if _finite(v) is not None},
         payload=payload,
