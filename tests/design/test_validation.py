@@ -7,13 +7,14 @@ from workbench.laws import make_law
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.figures import law_comparison_figure
 from workbench.spinweb.design.validation import validate
+from workbench.spinweb.requirements import RequirementsSection, resolve
 
 
 def test_a_law_validated_against_its_own_trajectory(power_reference, truth):
     law = family("mk-power").law_for(list(truth.values()), power_reference.parameters)
     report = validate(law, power_reference)
     metrics = report.metrics
-    assert report.status == "ok" and metrics["hub_reversal"] == 0.0
+    assert metrics["hub_reversal"] == 0.0
     assert metrics["omega_rms_error"] < 1e-6
     assert metrics["torque_squared_ratio"] == pytest.approx(1.0, rel=1e-4)
     assert metrics["omega_min"] == pytest.approx(power_reference.omega.min(), rel=1e-4)
@@ -24,10 +25,36 @@ def test_a_law_validated_against_its_own_trajectory(power_reference, truth):
     assert metrics["energy_supplied"] == pytest.approx(work, rel=1e-3)
 
 
+def test_the_known_law_fails_the_case_1_requirements_and_passes_its_own(power_reference, truth):
+    """M̂ = 3 kN m, γ = 1.5 dips below ω_min = π/20 and ends 27 % off ω_f = 3π/10 at 200 s."""
+    parameters = power_reference.parameters
+    law = family("mk-power").law_for(list(truth.values()), parameters)
+    report = validate(law, power_reference)
+    assert report.status == "fail"
+    assert [item.name for item in report.verdicts.failing] == ["omega_min", "final_omega"]
+    dip = report.verdicts["omega_min"]
+    assert dip.value == pytest.approx(power_reference.omega.min(), rel=1e-4)
+    assert dip.limit == pytest.approx(np.pi / 20) and dip.margin == pytest.approx(-0.0349, abs=1e-4)
+    end = power_reference.omega[-1]
+    off = report.verdicts["final_omega"].value
+    assert off == pytest.approx(abs(end - 0.3 * np.pi) / (0.3 * np.pi), rel=1e-6)
+    assert off == pytest.approx(0.2715, abs=1e-4)
+    assert "omega_min (value 0.12216" in report.message
+    # the same run against requirements it meets: ω ≥ 0.12 rad/s, ω_f its own final rate
+    own = resolve(RequirementsSection(omega_min=0.12, omega_f=float(end)), parameters)
+    passed = validate(law, power_reference, own)
+    assert passed.status == "pass" and passed.verdicts.failing == []
+    assert passed.verdicts["omega_min"].margin == pytest.approx(dip.value - 0.12, rel=1e-9)
+
+
 def test_too_weak_an_mk_law_reverses_the_hub(power_reference):
     law = make_law("mk", torque_max=500.0, omega_0=power_reference.parameters.omega_0)
-    metrics = validate(law, power_reference).metrics
+    report = validate(law, power_reference)
+    metrics = report.metrics
     assert metrics["hub_reversal"] == 1.0 and metrics["omega_min"] < 0
+    assert report.status == "fail"
+    assert report.message.startswith("the simulation ended hub_reversed")
+    assert report.verdicts["hub_reversal"].value == pytest.approx(metrics["omega_min"], rel=1e-9)
 
 
 def test_torque_switched_off_early_leaves_an_undamped_arm_oscillation(power_reference):

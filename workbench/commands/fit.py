@@ -40,8 +40,20 @@ def number(value) -> str:
     return "n/a" if value is None or value != value else f"{value:.6g}"
 
 
+def print_verdicts(verdicts: dict) -> None:
+    """One line per requirement: pass, FAIL or not measured, with value, limit and margin."""
+    typer.echo("requirements:")
+    for name, item in verdicts.items():
+        mark = ("pass" if item["pass"] else "FAIL") if item["measured"] else "not measured"
+        typer.echo(
+            f"  {name}: {mark} (value {number(item['value'])} {item['unit']}, "
+            f"limit {number(item['limit'])}, margin {number(item['margin'])})"
+        )
+
+
 def _print(summary: dict) -> None:
     typer.echo(f"law: {summary['law']} ({summary['mode']} fit; {summary['message']})")
+    typer.echo(f"verdict: {summary['status']}")
     typer.echo("parameters:")
     for name, value in summary["parameters"].items():
         typer.echo(f"  {name} = {value:.8g} {summary['units'][name]}")
@@ -51,6 +63,7 @@ def _print(summary: dict) -> None:
     typer.echo("validation:")
     for name, value in summary["validation"].items():
         typer.echo(f"  {name}: {number(value)}")
+    print_verdicts(summary["verdicts"])
 
 
 def fit_command(
@@ -67,7 +80,9 @@ def fit_command(
     no_store: NoStoreOption = False,
     force: ForceOption = False,
 ) -> None:
-    """Fit LAW to an optimal solution; print its parameters, fit error and validation."""
+    """Fit LAW to an optimal solution; print its parameters, fit error, validation and verdict.
+
+    Exit 0 when the law meets every requirement of the case, 1 when it fails one."""
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.pipeline import MODES
 
@@ -101,6 +116,8 @@ def fit_command(
         "fit_error": record.metrics["fit_error"],
         "sensitivity": payload["sensitivity"],
         "validation": payload["validation"],
+        "verdict": payload.get("verdict", record.status),
+        "verdicts": payload.get("verdicts", {}),
         "run_id": record.run_id,
     }
     if figure is not None:
@@ -114,7 +131,7 @@ def fit_command(
     else:
         _print(summary)
     launched.finish()
-    if record.status != "ok":
+    if record.status != "pass":
         raise typer.Exit(ExitStatus.FAILED)
 
 

@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.progress import Progress
 
 from workbench.commands.exits import exits_on_error
-from workbench.errors import InputError
+from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
 
@@ -51,6 +51,10 @@ def robust_command(
         int, typer.Option("--margin-samples", help="samples per margin-curve point")
     ] = 50,
     workers: Annotated[int | None, typer.Option("--workers", help="processes")] = None,
+    target: Annotated[
+        float | None,
+        typer.Option("--target", help="success probability to reach (lower bound; 0.95)"),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     figure: Annotated[
         Path | None, typer.Option("--figure", help="write the margin curves (HTML)")
@@ -59,7 +63,9 @@ def robust_command(
     no_store: NoStoreOption = False,
     force: ForceOption = False,
 ) -> None:
-    """Success probability (95 % CI) of LAW under the uncertainty set, and the margin curves."""
+    """Success probability (95 % CI) of LAW under the uncertainty set, and the margin curves.
+
+    Exit 0 when the lower bound of the success rate reaches the target, 1 when it does not."""
     from workbench.ocp.casefile import read_toml
     from workbench.spinweb.design.families import family
 
@@ -75,6 +81,8 @@ def robust_command(
         "db": db if fit_run else None,
         "robustness": {"margin_samples": margin_samples, "workers": workers},
     }
+    if target is not None:
+        options["target"] = target
     data = read_toml(case)
     with Progress(console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task(f"robustness of {law}", total=1.0)
@@ -95,7 +103,14 @@ def robust_command(
         key: payload[key]
         for key in ("law", "parameters", "success_rate", "ci95", "reversal_rate", "margins")
     }
-    summary.update(design=payload["design"], message=record.message, run_id=record.run_id)
+    summary.update(
+        status=record.status,
+        target=payload["target"],
+        criteria=payload["criteria"],
+        design=payload["design"],
+        message=record.message,
+        run_id=record.run_id,
+    )
     if figure is not None:
         from workbench.spinweb.design.figures import margin_figure
 
@@ -104,6 +119,7 @@ def robust_command(
         typer.echo(json.dumps(json_safe(summary)))
     else:
         low, high = summary["ci95"]
+        typer.echo(f"verdict: {record.status} ({record.message})")
         typer.echo(f"law: {law} {summary['parameters']}")
         typer.echo(f"success_rate: {number(summary['success_rate'])} (ci95 {low:.4f}, {high:.4f})")
         typer.echo(f"reversal_rate: {number(summary['reversal_rate'])}")
@@ -116,6 +132,8 @@ def robust_command(
                 )
         typer.echo(f"design: {payload['design']['message']}")
     launched.finish()
+    if record.status != "pass":
+        raise typer.Exit(ExitStatus.FAILED)
 
 
 def register(app: typer.Typer) -> None:

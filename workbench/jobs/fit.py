@@ -4,7 +4,10 @@ Case: a web OCP case (solved here), or a spool physics case (simulated: its traj
 reference).  Options: ``law`` (mk, mk-power, mk-modified, spool), ``mode`` ("curve" or
 "closed-loop"), ``solve_run_id`` (fit to that stored solve run instead of solving; ``db`` names
 the store), and the closed-loop cost settings of
-:class:`~workbench.spinweb.design.closed_loop.ClosedLoopOptions`.  ``execute`` also takes
+:class:`~workbench.spinweb.design.closed_loop.ClosedLoopOptions`.  The law is judged against the
+case's ``[requirements]`` over the reference's span
+(:func:`~workbench.spinweb.design.validation.requirements_until`); the record's status is that
+verdict, "pass" or "fail".  ``execute`` also takes
 ``reference=`` (a :class:`~workbench.spinweb.design.reference.ReferenceTrajectory` already loaded).
 """
 
@@ -59,11 +62,12 @@ def load_reference(case: dict, source: str, settings: dict, timings: dict):
 def execute(
     case: dict, source: str, options: dict, progress=None, reference=None
 ) -> tuple[RunRecord, dict[str, Any]]:
-    """Fit, validate and build the "fit" record (contracts.md)."""
+    """Fit, validate and build the "fit" record (``design.pipeline.fit_record``)."""
     from pydantic import ValidationError
 
     from workbench.spinweb.design.closed_loop import ClosedLoopOptions
     from workbench.spinweb.design.pipeline import fit_law, fit_record
+    from workbench.spinweb.design.validation import requirements_until
 
     settings = checked_options(options, OPTIONS, "fit")
     try:
@@ -73,7 +77,10 @@ def execute(
     timings: dict[str, float] = {}
     if reference is None:
         reference = load_reference(case, source, settings, timings)
-    outcome = fit_law(reference, settings["law"], settings["mode"], closed_loop, progress, timings)
+    requirements = requirements_until(case, reference.final_time)
+    outcome = fit_law(
+        reference, settings["law"], settings["mode"], closed_loop, progress, timings, requirements
+    )
     record = fit_record(outcome, case, options, timings)
     return record, {"outcome": outcome}
 

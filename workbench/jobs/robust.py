@@ -5,8 +5,12 @@ Which law: ``parameters`` (free parameters by name) if given; else a stored fit 
 law; else the web OCP case is solved and the law fitted (``mode``).  Options also take
 ``samples``, ``seed`` and every field of
 :class:`~workbench.spinweb.design.robustness.RobustnessOptions`, plus ``target`` and
-``safety_margin`` of the design aid.  Payload: law, parameters, success_rate, ci95,
-reversal_rate, margins {"delay", "scale"}, design (the recommended M̂), uncertainty.
+``safety_margin`` of the design aid.  The lanes are judged with the case's ``[requirements]``
+up to the reference's t_f; the status is "pass" when the 95 % Wilson lower bound of the success
+rate is ≥ ``target`` (default :data:`~workbench.spinweb.design.robustness.TARGET_PROBABILITY`,
+also the design aid's robust-scale threshold), else "fail".  Payload: law, parameters,
+success_rate, ci95, reversal_rate, margins {"delay", "scale"}, design (the recommended M̂),
+uncertainty, verdict, target, criteria.
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ OPTIONS = {
     "fit_run_id": None,
     "db": None,
     "mode": "closed-loop",
-    "target": 0.85,
+    "target": None,
     "safety_margin": 0.25,
     "robustness": {},
 }
@@ -89,11 +93,17 @@ def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
 def execute(
     case: dict, source: str, options: dict, progress=None
 ) -> tuple[RunRecord, dict[str, Any]]:
-    """Run the Monte-Carlo and the design aid; build the "robust" record (contracts.md)."""
+    """Run the Monte-Carlo and the design aid; build the "robust" record."""
     from pydantic import ValidationError
 
     from workbench.spinweb.design.design_aid import recommend_torque
-    from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
+    from workbench.spinweb.design.robustness import (
+        TARGET_PROBABILITY,
+        RobustnessOptions,
+        run_robustness,
+        success_limits,
+    )
+    from workbench.spinweb.design.validation import requirements_until
 
     settings = checked_options(options, OPTIONS, "robust")
     try:
@@ -103,14 +113,25 @@ def execute(
     except ValidationError as error:
         raise input_error_from(error, "robust options") from None
     timings: dict[str, float] = {}
+    target = TARGET_PROBABILITY if settings["target"] is None else float(settings["target"])
+    if not 0 < target <= 1:
+        raise InputError("robust options.target", f"must be in (0, 1] (got {target:g})")
     law, reference = _law_and_reference(case, source, settings, timings)
+    requirements = requirements_until(case, reference.final_time)
     started = time.perf_counter()
     report = run_robustness(
-        law, reference.parameters, reference.final_time, robust_options, progress, settings["law"]
+        law,
+        reference.parameters,
+        reference.final_time,
+        robust_options,
+        progress,
+        settings["law"],
+        requirements,
+        target,
     )
     timings["monte_carlo"] = time.perf_counter() - started
     started = time.perf_counter()
-    advice = recommend_torque(law, reference, report, settings["target"], settings["safety_margin"])
+    advice = recommend_torque(law, reference, report, target, settings["safety_margin"])
     timings["design_aid"] = time.perf_counter() - started
     recommended = advice.torque_max_recommended
     metrics = {
@@ -125,11 +146,9 @@ def execute(
         **report.summary(),
         "design": advice.summary(),
         "uncertainty": robust_options.uncertainty.model_dump(),
-        "criteria": {
-            "omega_floor": robust_options.omega_floor or reference.parameters.omega_min,
-            "alpha_tolerance": robust_options.alpha_tolerance,
-            "alpha_rate_tolerance": robust_options.alpha_rate_tolerance,
-        },
+        "verdict": report.status,
+        "target": target,
+        "criteria": success_limits(requirements, robust_options).to_dict(),
     }
     record = RunRecord(
         kind="robust",

@@ -1,9 +1,11 @@
 """Design aid: a recommended M̂ with a stated safety margin.
 
 From the M̂-scale margin curve of a robustness run: a grid scale is robust when its success
-rate has a 95 % Wilson lower bound ≥ ``target``; s_min is the smallest robust scale and s_max the
-end of the run of robust scales above it.  The recommendation is M̂ = min(s_min (1 + margin),
-s_max) · M̂_fit, the margin ``safety_margin`` being cut (and said so) where s_max comes first.
+rate has a 95 % Wilson lower bound ≥ ``target`` (the robust run's own pass criterion,
+:data:`~workbench.spinweb.design.robustness.TARGET_PROBABILITY` by default); s_min is the
+smallest robust scale and s_max the end of the run of robust scales above it.  The
+recommendation is M̂ = min(s_min (1 + margin), s_max) · M̂_fit, the margin ``safety_margin``
+being cut (and said so) where s_max comes first.
 Each grid scale is also run on the nominal web with the event simulator (torque peak, ω_min,
 residual arm oscillation), and the first failing scale above s_max shows what a too large M̂
 does (thesis §5.1: "a too high M̂ also gives rise to oscillations").
@@ -20,7 +22,7 @@ import pandas as pd
 from workbench.laws import FeedbackLaw
 
 from .reference import ReferenceTrajectory
-from .robustness import RobustnessReport
+from .robustness import TARGET_PROBABILITY, RobustnessReport
 from .validation import validate
 
 
@@ -57,7 +59,7 @@ def recommend_torque(
     law: FeedbackLaw,
     reference: ReferenceTrajectory,
     report: RobustnessReport,
-    target: float = 0.85,
+    target: float = TARGET_PROBABILITY,
     safety_margin: float = 0.25,
 ) -> DesignAdvice:
     """Recommend M̂ for ``law`` (its ``torque_max`` is M̂_fit) from ``report``'s scale curve."""

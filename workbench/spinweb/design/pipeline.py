@@ -3,11 +3,14 @@
 ``reference_from_case`` solves a web or spool OCP case (problems/cases/spool-case.toml), or
 simulates a spool physics case (the law is then fitted to its own simulated trajectory);
 ``fit_law`` runs mode (a) and, for mode "closed-loop", mode (b) from it, then the validation;
-``fit_record`` turns the outcome into a :class:`~workbench.store.RunRecord` of kind "fit".
+``fit_record`` turns the outcome into a :class:`~workbench.store.RunRecord` of kind "fit",
+whose status is the validation's verdict ("pass"/"fail"; "failed" when the fit found no finite
+parameters).
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -16,6 +19,7 @@ from typing import Any
 from workbench.errors import InputError
 from workbench.laws import innermost
 from workbench.spinweb.laws import SpoolHedgepethLaw
+from workbench.spinweb.requirements import Requirements
 from workbench.store import RunRecord
 
 from .closed_loop import ClosedLoopOptions, fit_closed_loop
@@ -94,13 +98,28 @@ class FitOutcome:
     def law(self):
         return family(self.final.law).build(list(self.final.parameters.values()), self.reference)
 
+    @property
+    def status(self) -> str:
+        """The validation verdict ("pass"/"fail"); "failed" when no finite parameters came out."""
+        values = self.final.parameters.values()
+        if self.final.status == "failed" or not all(math.isfinite(v) for v in values):
+            return "failed"
+        return self.validation.status
+
+    @property
+    def message(self) -> str:
+        return f"{self.final.message}; validation {self.validation.status}: " + (
+            self.validation.message
+        )
+
     def summary(self) -> dict[str, Any]:
         """What ``workbench fit --json`` prints."""
         return {
             "law": self.final.law,
             "mode": self.final.mode,
-            "status": self.final.status,
-            "message": self.final.message,
+            "status": self.status,
+            "fit_status": self.final.status,
+            "message": self.message,
             "parameters": self.final.parameters,
             "fixed": self.final.fixed,
             "units": self.final.units,
@@ -111,6 +130,8 @@ class FitOutcome:
             "sensitivity": self.final.sensitivity,
             "validation": self.validation.metrics,
             "validation_status": self.validation.status,
+            "verdict": self.validation.status,
+            "verdicts": self.validation.verdicts.summary(),
             "reference": {
                 "source": self.reference.source,
                 "run_id": self.reference.run_id,
@@ -126,8 +147,10 @@ def fit_law(
     options: ClosedLoopOptions | None = None,
     progress: Progress = None,
     timings: dict | None = None,
+    requirements: Requirements | None = None,
 ) -> FitOutcome:
-    """Fit the family ``law`` to ``reference`` in ``mode`` and validate the result."""
+    """Fit the family ``law`` to ``reference`` in ``mode`` and validate the result against
+    ``requirements`` (default: those of the reference's web)."""
     chosen = family(law)
     if mode not in MODES:
         raise InputError("--mode", f"unknown mode {mode!r}", f"use one of {', '.join(MODES)}")
@@ -149,7 +172,7 @@ def fit_law(
     _tell(progress, 0.9, "validation")
     started = time.perf_counter()
     law_object = chosen.build(list(final.parameters.values()), reference)
-    report = validate(law_object, reference)
+    report = validate(law_object, reference, requirements)
     timings["validate"] = time.perf_counter() - started
     _tell(progress, 1.0, "done")
     return FitOutcome(curve, final, report, reference)
@@ -162,6 +185,8 @@ def fit_record(
     summary = outcome.summary()
     metrics = {k: float(v) for k, v in outcome.validation.metrics.items()}
     metrics.update(fit_error=outcome.final.fit_error, curve_fit_error=outcome.curve.fit_error)
+    margins = outcome.validation.verdicts.margins()
+    metrics.update({k: float(v) for k, v in margins.items() if math.isfinite(v)})
     payload = {
         key: summary[key]
         for key in ("law", "mode", "parameters", "fixed", "units", "sensitivity", "validation")
@@ -173,14 +198,17 @@ def fit_record(
         curve={"parameters": outcome.curve.parameters, "fit_error": outcome.curve.fit_error},
         reference=summary["reference"],
         validation_status=outcome.validation.status,
+        verdict=outcome.validation.status,
+        verdicts=summary["verdicts"],
+        requirements=outcome.validation.verdicts.requirements.to_dict(),
     )
     return RunRecord(
         kind="fit",
         case_name=outcome.reference.case_name,
         case=dict(case),
         options=dict(options),
-        status=outcome.final.status,
-        message=f"{outcome.final.message}; validation {outcome.validation.status}",
+        status=outcome.status,
+        message=outcome.message,
         metrics=metrics,
         payload=payload,
         trajectories={

@@ -1,9 +1,13 @@
-"""Robustness of a fitted law (issue 5, item 3): seeded Monte-Carlo over the uncertainty set.
+"""Robustness of a fitted law: seeded Monte-Carlo over the uncertainty set.
 
-A run succeeds when the hub never reverses, ω ≥ ω_floor throughout (default the web's ω_min),
-and at t_f |α| ≤ ``alpha_tolerance`` and |α̇| ≤ ``alpha_rate_tolerance``.  The success rate
-carries a 95 % Wilson interval.  A law with an ω₀ field (Eqs. 4.1, 4.2) uses each sample's own
-initial rate: the controller reads its initial state ("0 denotes the initial state").
+A run succeeds when it meets the design requirements its lane summary measures
+(:mod:`workbench.spinweb.requirements`): it runs to t_f without reversing the hub, ω ≥ ω_min
+throughout (``omega_floor`` overrides), |ω(t_f) − ω_f| / ω_f within the final-rate tolerance,
+and at t_f |α| and |α̇| within the straight-arm tolerances (``alpha_tolerance``,
+``alpha_rate_tolerance`` override).  The success rate carries a 95 % Wilson interval; the run
+passes when its lower bound is ≥ ``target`` (default :data:`TARGET_PROBABILITY`).  A law with
+an ω₀ field (Eqs. 4.1, 4.2) uses each sample's own initial rate: the controller reads its
+initial state ("0 denotes the initial state").
 
 Margin curves: the success rate with the delay fixed at each value of ``delay_grid``, and with
 M̂ scaled by each value of ``scale_grid``, each over the first ``margin_samples`` samples
@@ -11,8 +15,8 @@ M̂ scaled by each value of ``scale_grid``, each over the first ``margin_samples
 
 All runs are lanes of :func:`~workbench.spinweb.design.sampled_batch.run_sampled`, cut into
 chunks of ``chunk`` lanes (default: two halves; large chunks keep NumPy's per-step overhead
-low) and spread over a process pool.  The chunks do not depend on the number of workers, and a lane's
-arithmetic does not depend on its chunk, so results are bit-for-bit the same for any
+low) and spread over a process pool.  The chunks do not depend on the number of workers, and a
+lane's arithmetic does not depend on its chunk, so results are bit-for-bit the same for any
 ``workers`` and any seed repeat.
 """
 
@@ -34,10 +38,14 @@ from workbench.laws import FeedbackLaw
 from workbench.sim.batch import stack_constants
 from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 from workbench.spinweb.parameters import WebParameters
+from workbench.spinweb.requirements import Requirements, resolve
 
 from .sampled_batch import Controller, LaneSummary, run_sampled
 from .statistics import wilson_interval
 from .uncertainty import Samples, UncertaintySet, draw_samples, noise_sequences
+
+#: The success probability a robust law must reach (the 95 % Wilson lower bound of its rate).
+TARGET_PROBABILITY = 0.95
 
 
 class RobustnessOptions(BaseModel):
@@ -48,9 +56,13 @@ class RobustnessOptions(BaseModel):
     samples: int = Field(200, ge=1)
     seed: int = Field(0, ge=0)
     uncertainty: UncertaintySet = UncertaintySet()
-    omega_floor: float | None = Field(None, ge=0, description="default: the web's ω_min")
-    alpha_tolerance: float = Field(0.05, gt=0, description="|α(t_f)| bound [rad]")
-    alpha_rate_tolerance: float = Field(0.01, gt=0, description="|α̇(t_f)| bound [rad/s]")
+    omega_floor: float | None = Field(None, ge=0, description="default: the required ω_min")
+    alpha_tolerance: float | None = Field(
+        None, gt=0, description="|α(t_f)| bound [rad]; default: the requirement's"
+    )
+    alpha_rate_tolerance: float | None = Field(
+        None, gt=0, description="|α̇(t_f)| bound [rad/s]; default: the requirement's"
+    )
     delay_grid: tuple[float, ...] = (0.0, 0.25, 0.5, 1.0, 1.5, 2.0)
     scale_grid: tuple[float, ...] = (0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 6.0)
     margin_samples: int = Field(50, ge=1)
@@ -167,9 +179,14 @@ def run_robustness(
     options: RobustnessOptions | None = None,
     progress: Callable[[float, str], None] | None = None,
     label: str = "",
+    requirements: Requirements | None = None,
+    target: float = TARGET_PROBABILITY,
 ) -> RobustnessReport:
-    """Monte-Carlo of ``law`` (MK-family, M̂ = ``torque_max``) on the dispersed web."""
+    """Monte-Carlo of ``law`` (MK-family, M̂ = ``torque_max``) on the dispersed web, judged
+    with ``requirements`` (default: those of ``parameters`` up to ``final_time``)."""
     options = options or RobustnessOptions()
+    if requirements is None:
+        requirements = dataclasses.replace(resolve(None, parameters), final_time=float(final_time))
     _check(options)
     samples = draw_samples(parameters, options.uncertainty, options.samples, options.seed)
     lanes = _lanes(samples, options)
@@ -192,10 +209,9 @@ def run_robustness(
         for start in range(0, len(lanes), size)
     ]
     summaries = _map(chunks, options.workers, progress)
-    floor = parameters.omega_min if options.omega_floor is None else options.omega_floor
-    outcome = _outcomes(summaries, floor, options)
+    outcome = _outcomes(summaries, success_limits(requirements, options))
     table = pd.concat([lanes, outcome], axis=1)
-    return _report(law, label, table, samples, options)
+    return _report(law, label, table, samples, options, target)
 
 
 def _map(chunks: Sequence[_Chunk], workers: int | None, progress) -> list[LaneSummary]:
@@ -215,18 +231,31 @@ def _map(chunks: Sequence[_Chunk], workers: int | None, progress) -> list[LaneSu
     return results
 
 
-def _outcomes(summaries: list[LaneSummary], floor: float, options) -> pd.DataFrame:
+def success_limits(requirements: Requirements, options: RobustnessOptions) -> Requirements:
+    """The requirements a lane must meet, with the options' overrides applied."""
+    overrides = {
+        "omega_min": options.omega_floor,
+        "final_angle_tolerance": options.alpha_tolerance,
+        "final_angle_rate_tolerance": options.alpha_rate_tolerance,
+    }
+    given = {name: value for name, value in overrides.items() if value is not None}
+    return dataclasses.replace(requirements, **given)
+
+
+def _outcomes(summaries: list[LaneSummary], limits: Requirements) -> pd.DataFrame:
     def joined(name):
         return np.concatenate([getattr(s, name) for s in summaries])
 
     final = np.concatenate([s.final_state for s in summaries])
     status = joined("status")
     omega_min = joined("omega_min")
+    final_error = np.abs(final[:, 0] - limits.omega_f) / limits.omega_f
     success = (
         (status == "ok")
-        & (omega_min >= floor)
-        & (np.abs(final[:, 1]) <= options.alpha_tolerance)
-        & (np.abs(final[:, 2]) <= options.alpha_rate_tolerance)
+        & (omega_min >= limits.omega_min)
+        & (final_error <= limits.final_omega_tolerance)
+        & (np.abs(final[:, 1]) <= limits.final_angle_tolerance)
+        & (np.abs(final[:, 2]) <= limits.final_angle_rate_tolerance)
     )
     return pd.DataFrame(
         {
@@ -267,17 +296,21 @@ def _curve(table: pd.DataFrame, curve: str, column: str) -> list[dict[str, float
     return rows
 
 
-def _report(law, label, table, samples: Samples, options) -> RobustnessReport:
+def _report(law, label, table, samples: Samples, options, target: float) -> RobustnessReport:
     main = table[table["curve"] == "main"].reset_index(drop=True)
     main = pd.concat([samples.table(), main.drop(columns=["delay"])], axis=1)
     rate, ci = _rate(main["success"].to_numpy())
     reversal, reversal_ci = _rate(main["reversed"].to_numpy())
     margins = {"delay": _curve(table, "delay", "delay"), "scale": _curve(table, "scale", "scale")}
     parameters = {k: float(v) for k, v in law.parameters().items() if isinstance(v, int | float)}
+    status = "pass" if ci[0] >= target else "fail"
+    compared = "≥" if status == "pass" else "<"
     message = (
-        f"{options.samples} samples (seed {options.seed}): success {rate:.3f} "
-        f"[{ci[0]:.3f}, {ci[1]:.3f}], hub reversal {reversal:.3f}"
+        f"{status}: success {rate:.3f} [{ci[0]:.3f}, {ci[1]:.3f}] over {options.samples} "
+        f"samples (seed {options.seed}), lower bound {ci[0]:.3f} {compared} target {target:g}, "
+        f"hub reversal {reversal:.3f}"
     )
     return RobustnessReport(
-        "ok", message, label or law.name, parameters, rate, ci, reversal, reversal_ci, margins, main
-    )
+        status, message, label or law.name, parameters, rate, ci, reversal, reversal_ci, margins,
+        main,
+    )  # fmt: skip

@@ -7,17 +7,33 @@ half of the tail at most 90 % of the earlier half, or below 1e-6 rad).  Without 
 straight arms and the hub behave like a harmonic oscillator once the torque ends (thesis
 §4.1, paper 2), so a law that stops pushing before α = α̇ = 0 leaves an oscillation that
 does not decay.
+
+The verdict judges the closed loop over [t₀, t_f] with the case's design requirements
+(:func:`workbench.spinweb.requirements.evaluate`): the report passes only when every requirement
+passes and the simulation ran to its end.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from workbench.laws import FeedbackLaw
 from workbench.sim.result import SimulationResult
+from workbench.spinweb.requirements import (
+    Requirements,
+    Verdict,
+    Verdicts,
+    case_requirements,
+    evaluate,
+    resolve,
+    trajectory_of_simulation,
+)
 
 from .closed_loop import closed_loop_run
 from .reference import ReferenceTrajectory
@@ -28,12 +44,15 @@ TORQUE_END_SHARE = 0.01
 
 @dataclass
 class ValidationReport:
-    """Metrics of one closed-loop run (``.metrics``: name -> float) and the run itself."""
+    """Metrics of one closed-loop run (``.metrics``: name -> float), its verdicts and the run.
 
-    status: str
+    ``status`` is the verdict: "pass" or "fail"."""
+
+    status: Verdict
     message: str
     metrics: dict[str, float]
     run: SimulationResult
+    verdicts: Verdicts
 
     @property
     def hub_reversed(self) -> bool:
@@ -41,6 +60,15 @@ class ValidationReport:
 
     def to_dataframe(self) -> pd.DataFrame:
         return pd.DataFrame([self.metrics])
+
+
+def requirements_until(case: Mapping[str, Any], end: float) -> Requirements:
+    """The case's requirements judged up to ``end`` (a run's own end, e.g. a simulated
+    reference or an FE run), unless its ``[requirements]`` table sets ``final_time`` itself."""
+    requirements = case_requirements(case)
+    if (case.get("requirements") or {}).get("final_time") is not None:
+        return requirements
+    return dataclasses.replace(requirements, final_time=float(end))
 
 
 def _distinct(t: np.ndarray) -> np.ndarray:
@@ -58,10 +86,22 @@ def _tail_oscillation(t: np.ndarray, angle: np.ndarray, start: float) -> tuple[f
     return float(max(early, late)), decays
 
 
+def _verdict(run: SimulationResult, verdicts: Verdicts) -> tuple[Verdict, str]:
+    """Pass when every requirement passes and the run ended normally (status "ok": not
+    diverged, re-coiled or hub reversed)."""
+    if run.status != "ok":
+        return "fail", f"the simulation ended {run.status} ({run.message}); {verdicts.message}"
+    return verdicts.status, verdicts.message
+
+
 def validate(
-    law: FeedbackLaw, reference: ReferenceTrajectory, tail_time: float | None = None
+    law: FeedbackLaw,
+    reference: ReferenceTrajectory,
+    requirements: Requirements | None = None,
+    tail_time: float | None = None,
 ) -> ValidationReport:
-    """Closed-loop metrics of ``law`` against ``reference`` (tail default: half the span)."""
+    """Closed-loop metrics and verdicts of ``law`` against ``reference`` (tail default: half
+    the span; requirements default: those of the reference's web)."""
     span = reference.final_time - reference.t[0]
     tail_time = 0.5 * span if tail_time is None else tail_time
     run = closed_loop_run(law, reference, t_end=reference.final_time + tail_time)
@@ -101,4 +141,7 @@ def validate(
         "residual_alpha_amplitude": amplitude,
         "residual_decays": float(decays),
     }
-    return ValidationReport(run.status, run.message, metrics, run)
+    requirements = requirements or resolve(None, reference.parameters)
+    verdicts = evaluate(trajectory_of_simulation(run), requirements)
+    status, message = _verdict(run, verdicts)
+    return ValidationReport(status, message, metrics, run, verdicts)
