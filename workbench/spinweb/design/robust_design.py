@@ -146,7 +146,14 @@ def robust_design(
         design = designer.design(previous=previous).judged_against(req)
         previous = design.solution or previous
         built = family(law).build(list(design.parameters.values()), reference)
-        report = run_robustness(built, reference.parameters, req.final_time, monte_carlo)
+        report = run_robustness(
+            built,
+            reference.parameters,
+            req.final_time,
+            monte_carlo,
+            requirements=req,
+            target=options.probability,
+        )
         step = RobustStep(share, design, report)
         outcome.steps.append(step)
         return step
