@@ -95,3 +95,17 @@ def test_torque_has_the_structure_of_fig_4_5(case1):
     assert torque[t < 0.8 * on_bound[0]].max() <= 0.01 * peak
     later = straight.node_time > straight.t0 + 10.0
     assert straight.controls[0][later].max() <= 0.2 * peak  # released once the arms are straight
+
+
+def test_the_optimum_meets_every_default_requirement_but_the_residual_oscillation(case1):
+    """REFERENCES §7: min ∫M² lets the arms swing until t_f, |α| up to 0.043 rad over 160-200 s;
+    every other default requirement holds on the optimum."""
+    from workbench.spinweb.design.reference import from_solution
+    from workbench.spinweb.requirements import evaluate, resolve, trajectory_of_reference
+
+    case, solution = case1
+    reference = from_solution(solution, case.parameters, "web-case1")
+    verdicts = evaluate(trajectory_of_reference(reference), resolve(None, case.parameters))
+    assert [item.name for item in verdicts.failing] == ["residual_oscillation"]
+    assert verdicts["residual_oscillation"].value == pytest.approx(0.043, abs=1e-3)
+    assert verdicts["omega_min"].value == pytest.approx(np.pi / 20, rel=1e-6)
