@@ -55,7 +55,7 @@ class DesignOptions(BaseModel):
     backoff: float = Field(1e-3, gt=0, lt=0.5, description="first tightening of the limits")
     rounds: int = Field(3, ge=1, le=6, description="tightenings tried (tenfold each)")
     confirm_rtol: float = Field(1e-10, gt=0, lt=1e-3, description="event-simulation rtol")
-    mesh_tol: float = Field(1e-6, gt=0, lt=1e-2, description="LGL mesh error tolerance")
+    mesh_tol: float = Field(1e-5, gt=0, lt=1e-2, description="LGL mesh error tolerance")
     max_mesh_iterations: int = Field(8, ge=1, le=30)
     #: False: the requirements are dropped from the OCP (every slack free at no cost) and only
     #: judged afterwards: how close the family can come at all (thesis Fig. 4.6).
