@@ -49,7 +49,8 @@ def test_monte_carlo_with_a_fixed_seed_is_reproducible_bit_for_bit(mk_law, web_p
     assert not np.array_equal(first.table["omega_min"], other.table["omega_min"])
     # counts and intervals are consistent with the table
     assert first.success_rate == first.table["success"].mean()
-    assert first.ci95 == wilson_interval(int(first.table["success"].sum()), 12)
+    wilson = binomtest(int(first.table["success"].sum()), 12).proportion_ci(0.95, method="wilson")
+    assert first.ci95 == pytest.approx((wilson.low, wilson.high), abs=1e-9)
     assert [p["runs"] for p in first.margins["delay"]] == [3, 3]
 
 

@@ -1,11 +1,12 @@
 """The main job (``workbench demo``): stored runs, lineage, the exported table, idempotence."""
 
+import numpy as np
 import pandas as pd
 import pytest
 
-from workbench.jobs.registry import load_job
+from workbench.jobs.registry import run_job
 from workbench.laws import make_law
-from workbench.main_job import LAWS, fe_case_with_law, fitted_law_table, run_main_job
+from workbench.main_job import FE_CASE, LAWS, fe_case_with_law, fitted_law_table, run_main_job
 from workbench.spinweb.design.table import read_table, table_from_records
 from workbench.store import open_store
 
@@ -33,10 +34,19 @@ def test_every_step_is_stored_with_its_lineage(main_job):
 
 
 def test_exported_csv_is_the_table_of_the_stored_fits(main_job):
-    _, folder, result = main_job
+    """The CSV file read back equals the table of the fit runs loaded from the store."""
+    db, folder, result = main_job
     written = read_table(folder / "out" / "control_laws.csv")
-    expected = table_from_records(result.fits)
-    pd.testing.assert_frame_equal(written, expected)
+    store = open_store(db)
+    try:
+        stored = [store.load(fit.run_id) for fit in result.fits]
+    finally:
+        store.close()
+    pd.testing.assert_frame_equal(written, table_from_records(stored))
+    for row, record in zip(written.to_dict("records"), stored, strict=True):
+        assert row["fit_run_id"] == record.run_id
+        for name, value in record.payload["parameters"].items():
+            assert row[name] == value  # CSV keeps every digit of a double
     assert list(written["solve_run_id"]) == [result.solve.run_id] * len(LAWS)
 
 
@@ -49,10 +59,27 @@ def test_rerun_reuses_every_stored_run(main_job):
 
 
 def test_fitted_law_drives_the_fe_case(main_job):
+    """0.2 s of the FE web under the fitted MK-law, the hub spun below the law's ω₀.
+
+    The hub torque is the law's M(ω) (to 1e-3: the law sees the leapfrog rate, the history
+    records ω at t_n) and the angular momentum grows by ∫M dt.
+    """
     _, _, result = main_job
-    fit = result.fits[1]  # mk-power
+    fit = result.fits[0]  # mk: M = M̂ (1 − ω/ω₀), hundreds of N m at ω = 0.6 rad/s
     table = fitted_law_table(fit)
     law = make_law(table.pop("name"), **table)
     for name, value in fit.payload["parameters"].items():
         assert getattr(law, name) == value
-    load_job("fe", fe_case_with_law(fit))  # a valid FE case (InputError otherwise)
+    case = fe_case_with_law(fit)
+    case["parameters"] = {**case["parameters"], "omega_0": 0.6}  # rad/s, so that M > 0 at once
+    case["fe"] = {**case["fe"], "t_end": 0.2, "history_every": 10}
+    record = run_job("fe", case, {}, source=str(FE_CASE))
+    assert record.status not in {"diverged", "error", "invalid"}, record.message
+    history = record.trajectories["history"]
+    assert history["t"].iloc[-1] == pytest.approx(0.2, abs=record.payload["dt"])
+    expected = law.torque(history["omega"].to_numpy(), history["t"].to_numpy())
+    assert history["torque"].iloc[0] == pytest.approx(float(law.torque(0.6, 0.0)), rel=1e-12)
+    assert expected.min() > 100.0  # N m: the law acts over the whole run
+    np.testing.assert_allclose(history["torque"], expected, rtol=1e-3)
+    gained = history["angular_momentum"].iloc[-1] - history["angular_momentum"].iloc[0]
+    assert gained == pytest.approx(history["torque_impulse"].iloc[-1], rel=1e-6)

@@ -31,6 +31,7 @@ def coarse_case1():
     return case, solve_on_mesh(case.problem, SolveOptions(solver="ipopt", refine=False))
 
 
+@pytest.mark.backends
 @pytest.mark.parametrize("backend", ["cyipopt", "pyomo"])
 def test_backend_solves_case1_to_the_default_backends_optimum(backend, coarse_case1):
     case, reference = coarse_case1

@@ -2,7 +2,7 @@
 
 CI runs as root, and PostgreSQL refuses to run as root, so the server runs as the ``postgres``
 user that Debian's ``postgresql`` package creates.  Where no server can be started the
-PostgreSQL variants skip with the reason (shown by pytest's ``-ra`` summary).
+PostgreSQL variants follow the missing-piece policy of ``tests/conftest.py``.
 """
 
 from __future__ import annotations
@@ -81,14 +81,12 @@ class PostgresServer:
 
 
 @pytest.fixture(scope="session")
-def postgres_server():
+def postgres_server(missing_piece):
     try:
         server = PostgresServer()
         server.start()
     except (RuntimeError, OSError, subprocess.TimeoutExpired) as error:
-        reason = f"PostgreSQL server could not be started: {error}"
-        print(f"\n[store tests] {reason}")
-        pytest.skip(reason)
+        missing_piece(f"PostgreSQL server could not be started: {error}")
     yield server
     server.stop()
 
