@@ -13,6 +13,8 @@ from workbench.commands.exits import exits_on_error
 from workbench.errors import ExitStatus, InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
+from .fit import print_verdicts
+
 
 def _parse_settings(items: list[str]) -> dict:
     from workbench.spinweb.cases import parse_value
@@ -46,16 +48,17 @@ def fe_command(
     no_store: NoStoreOption = False,
     force: ForceOption = False,
 ) -> None:
-    """Run the FE web of CASE.toml; exit 0 when finished, 1 if it diverged, 2 on bad input.
+    """Run the FE web of CASE.toml; exit 0 when it meets the case's requirements, 1 when it
+    fails one or diverged, 2 on bad input.
 
     ``--frames`` and ``--compare`` need the in-memory results, so they always recompute."""
-    from workbench.spinweb.fe.case import fe_case_data
+    from workbench.spinweb.case import case_data
 
     err = Console(stderr=True)
     settings = _parse_settings(set_ or [])
     if t_end is not None:
         settings["fe.t_end"] = t_end
-    data = fe_case_data(case, law, settings)
+    data = case_data(case, law, settings, as_fe=True)
     launched = launch(
         "fe",
         data,
@@ -82,15 +85,24 @@ def fe_command(
 
         objects = launched.objects
         animation_figure(objects["model"], objects["result"]).write_html(frames)
+    verdicts = record.payload.get("verdicts", {})
     if as_json:
-        typer.echo(json.dumps({**summary, "run_id": record.run_id}))
+        judged = {
+            "fe_status": summary["status"],
+            "status": record.status,
+            "message": record.message,
+            "verdicts": verdicts,
+            "unmeasured": record.payload.get("unmeasured", []),
+        }
+        typer.echo(json.dumps({**summary, **judged, "run_id": record.run_id}))
     else:
         typer.echo(f"status: {record.status} ({record.message})")
         for key, value in summary.items():
             if key not in ("status", "message"):
                 typer.echo(f"{key}: {value:.6g}" if isinstance(value, float) else f"{key}: {value}")
+        print_verdicts(verdicts)
     launched.finish()
-    if record.status == "diverged":
+    if record.status != "pass":
         raise typer.Exit(ExitStatus.FAILED)
 
 

@@ -4,6 +4,11 @@ Besides the histories the record keeps the deployment itself, thinned to ``DEPLO
 node snapshots (trajectories "deployment": frame_time, node, x, y, z; "web_bars": node_a,
 node_b; payload "deployment": hub radius and tip nodes), so the dashboard animates a stored run
 without replaying it; :func:`stored_deployment` reads them back.
+
+The FE history is judged with the case's ``[requirements]`` up to the FE run's own end
+(:func:`~workbench.spinweb.design.validation.requirements_until`; the FE history has no arm
+angle, so the angle requirements are not measured): a finished run's status is the verdict,
+"pass" or "fail"; a run that did not finish keeps its own status ("diverged").
 """
 
 from __future__ import annotations
@@ -15,7 +20,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from workbench.spinweb.fe.case import FECase, fe_case_from_dict
+from workbench.spinweb.case import case_data, load_case
+from workbench.spinweb.design.validation import requirements_until
+from workbench.spinweb.fe.case import FECase
+from workbench.spinweb.requirements import Verdicts, evaluate, trajectory_of_fe
 from workbench.store import RunRecord
 from workbench.store.keys import json_safe
 
@@ -95,7 +103,14 @@ def normalise(case: dict, source: str) -> dict:
 
 def load(case: dict, source: str) -> FECase:
     """The FE case from its dict (paths relative to the case file's folder)."""
-    return fe_case_from_dict(case, case_folder(source))
+    return load_case(case_data(case, as_fe=True), source, case_folder(source))
+
+
+def fe_verdicts(case: dict, fe_case: FECase, history: pd.DataFrame, finished: bool) -> Verdicts:
+    """The FE history judged up to the FE run's own end (see the module doc): its last
+    history sample when it finished (the history is thinned), else the case's ``t_end``."""
+    end = float(history["t"].iloc[-1]) if finished else fe_case.fe.t_end
+    return evaluate(trajectory_of_fe(history), requirements_until(case, end))
 
 
 def execute(
@@ -122,7 +137,10 @@ def execute(
     timings = {"fe": time.perf_counter() - start}
     summary = dict(result.summary)
     frames, deployment = deployment_frames(model, result)
-    trajectories = {"history": result.to_dataframe(), **frames}
+    history = result.to_dataframe()
+    finished = result.status == "ok"
+    verdicts = fe_verdicts(case, loaded, history, finished)
+    trajectories = {"history": history, **frames}
     objects: dict[str, Any] = {"case": loaded, "model": model, "result": result}
     if settings["compare"]:
         from workbench.spinweb.fe.compare import compare
@@ -138,16 +156,20 @@ def execute(
         trajectories["analytical"] = analytical.to_dataframe()
         objects["comparison"] = comparison
     summary = json_safe(summary)
+    margins = {k: v for k, v in verdicts.margins().items() if np.isfinite(v)}
     record = RunRecord(
         kind="fe",
         case_name=loaded.name,
         case=case,
         options=options,
-        status=result.status,
-        message=result.message,
-        metrics=scalar_metrics(summary),
+        status=verdicts.status if finished else result.status,
+        message=f"{result.message}; {verdicts.message}",
+        metrics={**scalar_metrics(summary), **margins},
         payload={
             "summary": summary,
+            "verdict": verdicts.status if finished else "fail",
+            "verdicts": json_safe(verdicts.summary()),
+            "unmeasured": verdicts.unmeasured,
             "dt": result.dt,
             "steps": result.steps,
             "deployment": deployment,
