@@ -41,6 +41,12 @@ def test_export_of_a_fit_sweep_has_one_row_per_stored_point(tmp_path, spool_case
     table = read_table(out)
     # Each point's simulated reference used its own M̂: the curve fit recovers it.
     assert sorted(table["torque_max"]) == pytest.approx([400.0, 600.0], rel=1e-3)
+    # Both fail the web's default requirements and are exported marked as failing: a spool
+    # run ends far from ω_f = 3π/10 rad/s (final_omega margin below -0.01 · 0.6).
+    assert list(table["verdict"]) == ["fail", "fail"]
+    assert all("final_omega" in failing.split(";") for failing in table["failing"])
+    assert (table["margin_final_omega"] < -0.006).all()
+    assert (table["margin_omega_min"] > 0).all()
 
 
 def test_export_of_a_sweep_that_is_not_a_fit_sweep_is_one_line(tmp_path, spool_case):
