@@ -1,4 +1,5 @@
-"""The validated parameter record of a spin-deployed web (thesis §4.1 data, REFERENCES §1 defaults).
+"""The validated parameter record of a spin-deployed web (thesis §4.1 data; defaults of
+docs/references.md §1).
 
 :class:`WebParameters` is the record users write (the ``[parameters]`` table of a case file);
 :func:`web_parameters_from_table` builds it from a parsed TOML table, where each entry is a plain
@@ -55,7 +56,7 @@ class WebParameters(BaseModel):
 
     @property
     def hub_inertia_value(self) -> float:
-        """J_hub, defaulting to a solid cylinder m_h r² / 2 (REFERENCES §1)."""
+        """J_hub, defaulting to a solid cylinder m_h r² / 2 (docs/references.md §1)."""
         if self.hub_inertia is not None:
             return self.hub_inertia
         return self.hub_mass * self.hub_radius**2 / 2
@@ -135,7 +136,7 @@ class ModelConstants:
         return self.a(self.max_length, m)
 
     def fully_coiled_inertia(self, m: Any) -> Any:
-        """J₀ = J_hub + a(L_max) r², everything on the hub (REFERENCES §2)."""
+        """J₀ = J_hub + a(L_max) r², everything on the hub (docs/references.md §2)."""
         return self.hub_inertia + self.deployable_mass(m) * self.hub_radius**2
 
 
