@@ -12,20 +12,19 @@ states made soft — ω ≥ ω_min through a shortfall control s ≥ 0 (ω + s �
 exact penalty: zero slacks when the case is feasible).  The torque bounds, ω ≥ 0 (no hub
 reversal), the phase structure and t_f stay hard: they are what the deployment has to work with,
 so an infeasible elastic solve says the hub cannot be kept spinning forward within the torque
-bound.  What still needs a nonzero slack is reported as violated, with the amount.
+bound.  What still needs a nonzero slack is reported as violated, with the amount.  The elastic
+problem is built and solved by :mod:`workbench.ps.elastic`.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from workbench.mathns import NUMPY
-from workbench.ocp.expr import Symbol, final
-from workbench.ocp.model import Bound, Problem
-from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.ps.elastic import ElasticReport, SoftBound, SoftFinal
+from workbench.ps.elastic import elastic_solve as core_elastic_solve
 
 from . import hub_coiled as hc
 from .models import hub_coiled_initial_state
@@ -37,8 +36,11 @@ from .parameters import WebParameters
 FINAL_CONDITIONS = (("omega", "omega_f"), ("alpha", None), ("alpha_dot", None))
 #: Weight of the ℓ1 penalty (large enough that IPOPT's barrier leaves no slack on a feasible case).
 PENALTY = 1e4
-#: A slack above this counts as a violated constraint (rad/s, rad).
-VIOLATION_FLOOR = 1e-6
+#: What an infeasible elastic problem says about the deployment.
+INFEASIBLE_HINT = (
+    "even with soft omega_min and final conditions the hub cannot be kept spinning forward "
+    "(omega >= 0) with 0 <= M <= torque_bound; raise torque_bound"
+)
 
 
 @dataclass
@@ -78,74 +80,33 @@ def momentum_budget(params: WebParameters) -> MomentumBudget:
     return MomentumBudget(float(initial), float(final_h), params.torque_bound * params.final_time)
 
 
-@dataclass
-class ElasticReport:
-    """The elastic solve's outcome: each soft constraint with the slack it still needs."""
-
-    status: str
-    violations: dict[str, float] = field(default_factory=dict)
-
-    @property
-    def violated(self) -> list[str]:
-        return [name for name, amount in self.violations.items() if amount > VIOLATION_FLOOR]
-
-    def message(self) -> str:
-        if self.status == "infeasible":
-            return (
-                "elastic solve infeasible: even with soft omega_min and final conditions the hub "
-                "cannot be kept spinning forward (omega >= 0) with 0 <= M <= torque_bound; "
-                "raise torque_bound"
-            )
-        if self.status != "optimal":
-            return f"elastic solve did not finish ({self.status}): no constraint diagnosis"
-        if not self.violated:
-            return "elastic solve: every stated constraint can be met (the failure is numerical)"
-        parts = [f"{name} misses by {self.violations[name]:.3g}" for name in self.violated]
-        return "elastic solve: " + "; ".join(parts)
-
-
-def elastic_problem(params: WebParameters, ocp: OCPSection) -> Problem:
-    """The web OCP with ω ≥ ω_min and the final conditions soft (module docstring)."""
-    problem = web_ocp(params, ocp, "elastic")
-    omega_min = params.omega_min
-    cost = 0
-    for phase in problem.phases:
-        omega = phase.states["omega"]
-        omega.bound = Bound(0.0, omega.bound.upper)  # the hub keeps spinning forward: hard
-        phase.add_control("shortfall", 0.0, max(omega_min, 1e-3))
-        phase.add_path(Symbol("omega") + Symbol("shortfall"), omega_min, math.inf, "omega_min")
-        phase.set_lagrange(PENALTY * Symbol("shortfall") / (params.final_time * omega_min))
-    straight = problem.phase(STRAIGHT)
-    for name, target in FINAL_CONDITIONS:
-        straight.states[name].final = None
-        plus = problem.add_parameter(f"{name}_above", 0.0, math.inf, guess=0.0)
-        minus = problem.add_parameter(f"{name}_below", 0.0, math.inf, guess=0.0)
-        value = getattr(params, target) if target else 0.0
-        problem.add_boundary(final(name, STRAIGHT) - value - plus + minus, label=f"final {name}")
-        cost = cost + PENALTY * (plus + minus)
-    problem.minimize(cost)
-    return problem.validate()
-
-
 def elastic_solve(params: WebParameters, ocp: OCPSection) -> ElasticReport:
     """Solve the elastic problem on the case's first mesh and read off the slacks."""
-    problem = elastic_problem(params, ocp)
+    problem = web_ocp(params, ocp, "elastic")
     within_bound = ocp.model_copy(
         update={"guess_torque_max": min(ocp.guess_torque_max, params.torque_bound)}
     )
     apply_simulation_guess(problem, guess_simulation(params, within_bound))
-    solution = solve_on_mesh(problem, SolveOptions(refine=False), check=False)
-    if solution.status != "optimal":
-        return ElasticReport(solution.status)
-    shortfall = max(
-        float(np.max(solution.phase(name).controls[1])) for name in (COIL_OFF, STRAIGHT)
+    report = core_elastic_solve(problem, *_soft_constraints(params))
+    return replace(report, infeasible_hint=INFEASIBLE_HINT)
+
+
+def _soft_constraints(params: WebParameters) -> tuple[list[SoftBound], list[SoftFinal]]:
+    """ω ≥ ω_min on both phases (ω ≥ 0 stays hard) and the final conditions of FINAL_CONDITIONS."""
+    omega_min = params.omega_min
+    floor = SoftBound(
+        "omega",
+        (COIL_OFF, STRAIGHT),
+        weight=PENALTY / (params.final_time * omega_min),
+        hard_limit=0.0,  # the hub keeps spinning forward
+        shortfall_max=max(omega_min, 1e-3),
+        label="omega >= omega_min",
     )
-    violations = {"omega >= omega_min": max(shortfall, 0.0)}
-    for name, _ in FINAL_CONDITIONS:
-        above = solution.parameters[f"{name}_above"]
-        below = solution.parameters[f"{name}_below"]
-        violations[f"final {name}"] = max(float(above + below), 0.0)
-    return ElasticReport("optimal", violations)
+    finals = [
+        SoftFinal(name, STRAIGHT, getattr(params, target) if target else 0.0, weight=PENALTY)
+        for name, target in FINAL_CONDITIONS
+    ]
+    return [floor], finals
 
 
 def diagnose(params: WebParameters, ocp: OCPSection) -> list[str]:

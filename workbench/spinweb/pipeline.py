@@ -13,23 +13,32 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
+from typing import Protocol
 
-from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.ocp.model import Problem
+from workbench.ps.continuation import solve_by_continuation
+from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solution import MeshIteration, Solution
 from workbench.ps.solve import solve
-from workbench.sim.result import SimulationResult
 
 from .diagnosis import diagnose, momentum_budget
-from .ocp import apply_simulation_guess, guess_simulation, web_ocp
-from .ocp_case import WebOCPCase
+from .ocp import OCPSection, apply_simulation_guess, guess_simulation, web_ocp
+from .parameters import WebParameters
 
 #: ω_min values of the continuation, as fractions of the target (the last step is the target).
 CONTINUATION_FRACTIONS = (0.5, 0.75, 0.9, 1.0)
 
 
+class WebProblem(Protocol):
+    """What the pipeline reads of a web OCP case (:class:`.ocp_case.WebOCPCase`)."""
+
+    problem: Problem
+    parameters: WebParameters
+    ocp: OCPSection
+
+
 def solve_web_case(
-    case: WebOCPCase,
+    case: WebProblem,
     options: SolveOptions,
     progress: Callable[[MeshIteration], None] | None = None,
     continuation: bool = True,
@@ -60,33 +69,27 @@ def solve_web_case(
     return _diagnosed(case, solution)
 
 
-def _diagnosed(case: WebOCPCase, solution: Solution) -> Solution:
+def _diagnosed(case: WebProblem, solution: Solution) -> Solution:
     if not solution.success:
         solution.diagnosis = diagnose(case.parameters, case.ocp)
     return solution
 
 
 def continuation_solve(
-    case: WebOCPCase,
+    case: WebProblem,
     options: SolveOptions,
     progress: Callable[[MeshIteration], None] | None = None,
 ) -> Solution:
-    """ω_min continuation (step 3): fixed-mesh steps, then refinement of the target."""
+    """ω_min continuation (step 3) by :func:`workbench.ps.continuation.solve_by_continuation`."""
     target = case.parameters.omega_min
     simulation = guess_simulation(case.parameters, case.ocp)  # the guess law ignores ω_min
-    previous = None
-    for fraction in CONTINUATION_FRACTIONS[:-1]:
-        step = _problem_with_omega_min(case, fraction * target, simulation)
-        step_solution = solve_on_mesh(step, replace(options, refine=False), previous=previous)
-        if not step_solution.success:
-            return step_solution
-        previous = step_solution
-    return solve(case.problem, options, previous=previous, progress=progress)
 
+    def problem_at(fraction: float) -> Problem:
+        """The case's problem for ω_min = fraction·target, guessed from the case's simulation."""
+        parameters = case.parameters.model_copy(update={"omega_min": float(fraction * target)})
+        problem = web_ocp(parameters, case.ocp, case.problem.name)
+        apply_simulation_guess(problem, simulation)
+        return problem
 
-def _problem_with_omega_min(case: WebOCPCase, omega_min: float, simulation: SimulationResult):
-    """The case's problem for another ω_min, first guess from the case's guess simulation."""
-    parameters = case.parameters.model_copy(update={"omega_min": float(omega_min)})
-    problem = web_ocp(parameters, case.ocp, case.problem.name)
-    apply_simulation_guess(problem, simulation)
-    return problem
+    steps = CONTINUATION_FRACTIONS[:-1]
+    return solve_by_continuation(case.problem, problem_at, steps, options, progress)
