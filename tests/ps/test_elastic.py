@@ -77,5 +77,9 @@ def test_bad_soft_constraints_are_one_line_input_errors():
         elastic_problem(problem, bounds=[SoftBound("x", ("main",))])
     with pytest.raises(InputError, match="weight"):
         elastic_problem(problem, finals=[SoftFinal("x", "main", 0.3, weight=0.0)])
+    with pytest.raises(InputError, match="soft twice"):
+        elastic_problem(problem, finals=[SoftFinal("x", "main", 0.3)] * 2)
+    with pytest.raises(InputError, match="no constraint made soft"):
+        elastic_problem(problem)
     with pytest.raises(InputError, match="side"):
         elastic_problem(problem, bounds=[SoftBound("x", ("main",), side="both")])

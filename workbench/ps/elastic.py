@@ -46,7 +46,7 @@ class SoftBound:
 
     @property
     def control(self) -> str:
-        return f"{self.state}_shortfall"
+        return f"{self.state}_{'shortfall' if self.side == 'lower' else 'excess'}"
 
     @property
     def name(self) -> str:
@@ -121,6 +121,8 @@ def _soften_bound(problem: Problem, soft: SoftBound) -> dict[str, Expr]:
         if not math.isfinite(value):
             raise InputError(where, f"has no finite {soft.side} bound in phase '{phase.name}'")
         variable.bound = Bound(hard, old.upper) if lower else Bound(old.lower, hard)
+        if soft.control in phase.controls:
+            raise InputError(where, f"is made soft twice in phase '{phase.name}'", "give it once")
         shortfall = phase.add_control(soft.control, 0.0, soft.shortfall_max)
         state = Symbol(soft.state)
         if lower:
@@ -138,6 +140,8 @@ def _soften_final(problem: Problem, soft: SoftFinal) -> Expr:
     phase = problem.phase(soft.phase)
     if soft.state not in phase.states:
         raise InputError(where, f"phase '{phase.name}' has no state '{soft.state}'")
+    if any(name in problem.parameters for name in soft.slacks):
+        raise InputError(where, "is made soft twice", "give it once")
     phase.states[soft.state].final = None
     above, below = (problem.add_parameter(name, 0.0, math.inf, guess=0.0) for name in soft.slacks)
     problem.add_boundary(
@@ -151,6 +155,8 @@ def elastic_problem(
 ) -> Problem:
     """A copy of ``problem`` with ``bounds`` and ``finals`` soft and the ℓ1 cost (module
     docstring); the original cost is dropped."""
+    if not bounds and not finals:
+        raise InputError("elastic problem", "no constraint made soft", "give bounds or finals")
     elastic = copy.deepcopy(problem)
     for phase in elastic.phases:
         phase.lagrange = None
