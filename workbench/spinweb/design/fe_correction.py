@@ -5,8 +5,9 @@ to the requirements' t_f, and the FE history is judged against the same requirem
 angle is not in the FE history: those requirements stay with the analytical run).  Where the FE
 run fails, the FE-measured differences of the two models correct the analytical design: the
 design is redone with its target rate moved by the FE's final-rate shortfall
-ω_an(t_f) − ω_FE(t_f) and its ω_min raised by the FE's extra dip, and run on the FE web again,
-until the FE run passes or ``max_runs`` FE runs are spent.
+ω_an(t_f) − ω_FE(t_f), its ω_min raised by the FE's extra dip and, where the FE run missed the
+final rate, its tolerance band halved (:func:`corrected_requirements`); the redesign runs on the
+FE web again, until the FE run passes or ``max_runs`` FE runs are spent.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from workbench.spinweb.fe.case import fe_case_data, fe_case_from_dict
+from workbench.spinweb.case import case_data, load_case
 from workbench.spinweb.fe.run import run_case
 from workbench.spinweb.requirements import (
     Requirements,
@@ -116,13 +117,13 @@ def law_table(result: DesignResult) -> dict[str, Any]:
 
 def fe_case_dict(fe_case: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     """An FE case as a dict: read from its file, or given as one."""
-    return dict(fe_case) if isinstance(fe_case, Mapping) else fe_case_data(Path(fe_case))
+    return dict(fe_case) if isinstance(fe_case, Mapping) else case_data(Path(fe_case), as_fe=True)
 
 
 def fe_run(fe_case: Mapping[str, Any], result: DesignResult, req: Requirements) -> FERun:
     """The FE case under the designed law, run to t_f and judged against ``req``."""
     data = {**fe_case, "law": law_table(result)}
-    case = fe_case_from_dict(data, Path.cwd())
+    case = load_case(data, base=Path.cwd())
     run = run_case(case, t_end=req.final_time)
     history = run.to_dataframe()
     verdicts = evaluate(trajectory_of_fe(history), req)
@@ -133,16 +134,26 @@ def fe_run(fe_case: Mapping[str, Any], result: DesignResult, req: Requirements) 
 def corrected_requirements(
     req: Requirements, analytical: DesignResult, measured: FERun, moved: Requirements
 ) -> Requirements:
-    """``moved`` shifted once more by the FE-measured differences of the last run."""
+    """The analytical requirements for the next design, from the last FE run.
+
+    The FE web ends ω_an(t_f) − ω_FE(t_f) below the analytical model and dips lower by
+    min ω_an − min ω_FE: the target rate and ω_min move by those amounts from the case's own
+    (the model difference of the last law, not a sum over runs), and a final rate the FE web
+    missed halves the tolerance band, so the next design does not sit on the band's edge.
+    """
     run = analytical.run
     keep = run.t <= req.final_time
     omega_an_final = float(np.interp(req.final_time, run.t[keep], run.omega[keep]))
     shortfall = omega_an_final - measured.omega_final
     extra_dip = max(0.0, float(run.omega[keep].min()) - measured.omega_min)
+    tolerance = moved.final_omega_tolerance
+    if not measured.verdicts["final_omega"].passed:
+        tolerance *= 0.5
     return dataclasses.replace(
         moved,
-        omega_f=moved.omega_f + shortfall,
-        omega_min=moved.omega_min + extra_dip,
+        omega_f=req.omega_f + shortfall,
+        omega_min=req.omega_min + extra_dip,
+        final_omega_tolerance=tolerance,
     )
 
 
