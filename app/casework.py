@@ -1,7 +1,7 @@
 """Case files for the dashboard: the catalogue, the editable fields and server-side validation.
 
-Validation goes through the same loaders as the CLI (``workbench simulate``, ``solve``, ``fe``):
-:func:`validate_case` returns their one-line :class:`~workbench.errors.InputError`, and
+Validation goes through the CLI's front door (:func:`workbench.spinweb.case.load_case`):
+:func:`validate_case` returns its one-line :class:`~workbench.errors.InputError`, and
 :func:`field_for_error` finds the form field the error names.  User text is only ever parsed as a
 TOML value (:func:`workbench.spinweb.cases.parse_value`), never evaluated.
 """
@@ -12,18 +12,16 @@ import base64
 import binascii
 import copy
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from workbench.errors import InputError
-from workbench.ocp.casefile import load_case_data
-from workbench.spinweb.cases import case_from_dict, parse_value
-from workbench.spinweb.fe.case import fe_section
+from workbench.spinweb import case as front_door
+from workbench.spinweb.cases import parse_value
 from workbench.spinweb.ocp import OCPSection
-from workbench.spinweb.ocp_case import is_web_ocp, load_web_ocp
 from workbench.spinweb.parameters import WebParameters
+from workbench.tomlfile import parse_toml, read_toml
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE_FOLDERS = (ROOT / "problems" / "cases", ROOT / "problems" / "benchmarks")
@@ -38,21 +36,20 @@ SCHEMA_EXTRAS = {"parameters": WebParameters, "ocp": OCPSection}
 #: Kind of case -> the run kinds that fit it (first one is the default).
 RUN_KINDS_FOR = {
     "web-ocp": ("solve", "fit", "robust"),
-    "benchmark-ocp": ("solve",),
+    "spool-ocp": ("solve", "fit", "robust"),
+    "ocp": ("solve",),
     "fe": ("fe", "simulate"),
     "physics": ("simulate", "robust"),
 }
 
 
 def case_kind(data: dict[str, Any]) -> str:
-    """ "web-ocp", "benchmark-ocp", "fe" or "physics" (which loader validates it)."""
-    if is_web_ocp(data):
-        return "web-ocp"
-    if "phase" in data:
-        return "benchmark-ocp"
-    if "fe" in data:
-        return "fe"
-    return "physics"
+    """The case's kind (:func:`workbench.spinweb.case.case_kind`); "unknown" for an unknown
+    ``[case] kind``, which :func:`validate_case` reports."""
+    try:
+        return front_door.case_kind(data)
+    except InputError:
+        return "unknown"
 
 
 def case_name(data: dict[str, Any]) -> str:
@@ -64,17 +61,7 @@ def case_name(data: dict[str, Any]) -> str:
 def validate_case(data: dict[str, Any]) -> InputError | None:
     """The CLI loader's error for this case, or None when it is valid."""
     try:
-        kind = case_kind(data)
-        if kind == "web-ocp":
-            load_web_ocp(data, SOURCE)
-        elif kind == "benchmark-ocp":
-            load_case_data(copy.deepcopy(data), SOURCE)
-        elif kind == "fe":
-            physics = {key: value for key, value in data.items() if key != "fe"}
-            case_from_dict(physics, CASE_FOLDERS[0])
-            fe_section(data["fe"])
-        else:
-            case_from_dict(data, CASE_FOLDERS[0])
+        front_door.load_case(copy.deepcopy(data), SOURCE, CASE_FOLDERS[0])
     except InputError as error:
         return error
     return None
@@ -94,7 +81,7 @@ def read_catalogue_case(label: str) -> dict[str, Any]:
     files = catalogue()
     if label not in files:
         raise InputError("case file", f"unknown case {label!r}", "choose one from the list")
-    return tomllib.loads(files[label].read_text(encoding="utf-8"))
+    return read_toml(files[label])
 
 
 def parse_upload(contents: str, filename: str) -> dict[str, Any]:
@@ -104,12 +91,9 @@ def parse_upload(contents: str, filename: str) -> dict[str, Any]:
         raise InputError(filename, f"larger than {MAX_UPLOAD_BYTES // 1024} kB", "upload a case")
     try:
         raw = base64.b64decode(encoded, validate=True)
-        text = raw.decode("utf-8")
-        return tomllib.loads(text)
-    except (binascii.Error, UnicodeDecodeError):
+    except binascii.Error:
         raise InputError(filename, "not a UTF-8 text file", "upload a TOML case file") from None
-    except tomllib.TOMLDecodeError as error:
-        raise InputError(filename, f"invalid TOML: {error}", "fix the file") from None
+    return parse_toml(raw, filename)
 
 
 # --- the editable fields ------------------------------------------------------------------------
@@ -163,7 +147,7 @@ def editable_fields(data: dict[str, Any]) -> list[Field]:
             continue
         fields.append(Field("/".join(path), _label(path), _as_text(value), isinstance(value, str)))
     present = {tuple(field.path.split("/")[:2]) for field in fields}
-    if case_kind(data) == "web-ocp":
+    if case_kind(data) in front_door.WEB_OCP_KINDS:
         for section, schema in SCHEMA_EXTRAS.items():
             for name, info in schema.model_fields.items():
                 annotation = str(info.annotation)

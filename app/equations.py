@@ -15,6 +15,8 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+from workbench.spinweb.case import WEB_OCP_KINDS
+
 from .casework import case_kind
 from .mathml import tex_text
 
@@ -234,8 +236,8 @@ def _benchmark(data: dict[str, Any]) -> list[Paragraph]:
 def case_equations(data: dict[str, Any]) -> list[Paragraph]:
     """The model, cost and constraints of a case as paragraphs of text and formulas."""
     kind = case_kind(data)
-    if kind == "benchmark-ocp":
+    if kind == "ocp":
         return _benchmark(data)
-    if kind == "web-ocp":
+    if kind in WEB_OCP_KINDS:
         return _dynamics(data) + _web_ocp(data)
     return _dynamics(data) + _physics(data)

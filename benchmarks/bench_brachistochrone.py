@@ -21,10 +21,10 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
-from workbench.ocp.casefile import load_case
 from workbench.ocp.model import Mesh
 from workbench.ps.lgl import lgl_rule
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.spinweb.case import load_case
 
 CASE = Path(__file__).resolve().parents[1] / "problems" / "benchmarks" / "brachistochrone.toml"
 REFERENCE = 1.8016031225
@@ -32,7 +32,7 @@ REPEATS = 5
 
 
 def ours(segments: int, degree: int) -> tuple[float, float, float]:
-    problem, _ = load_case(CASE)
+    problem = load_case(CASE).problem
     mesh = {"descent": Mesh.uniform(segments, degree + 1)}
     solution = solve_on_mesh(problem, SolveOptions(refine=False, nlp_tol=1e-8), mesh)
     return solution.setup_seconds, solution.solve_seconds, solution.objective

@@ -19,7 +19,6 @@ import argparse
 import time
 from pathlib import Path
 
-from workbench.ocp.casefile import read_toml
 from workbench.spinweb.design.designer import design_law
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.fe_correction import correct_on_fe, fe_case_dict, fe_run
@@ -27,6 +26,7 @@ from workbench.spinweb.design.pipeline import fit_law, reference_from_case
 from workbench.spinweb.design.robust_design import RobustDesignOptions, robust_design
 from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
 from workbench.spinweb.requirements import case_requirements
+from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[1] / "problems" / "cases"
 FAMILIES = ("mk-power", "mk-modified")

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from workbench.spinweb.fe.case import load_fe_case
+from workbench.spinweb.case import load_case
 from workbench.spinweb.fe.kernel import HISTORY_COLUMNS, Hub, LoopState, Recording, Web, run_loop
 from workbench.spinweb.fe.numpy_step import new_state, numpy_step
 from workbench.spinweb.fe.run import run_case
@@ -52,7 +52,7 @@ def main() -> None:
     parser.add_argument("--numpy-steps", type=int, default=500)
     parser.add_argument("--skip-deployment", action="store_true")
     args = parser.parse_args()
-    case = load_fe_case(CASE)
+    case = load_case(CASE)
     model = case.model()
     dt = time_step(model)
     law = compile_law(case.physics.law, dt)

@@ -21,7 +21,6 @@ import time
 from pathlib import Path
 
 from workbench.laws import Delay
-from workbench.ocp.casefile import read_toml
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
 from workbench.spinweb.design.closed_loop import closed_loop_run, fit_closed_loop
@@ -31,6 +30,7 @@ from workbench.spinweb.design.pipeline import reference_from_case
 from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
 from workbench.spinweb.design.uncertainty import draw_samples
 from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
+from workbench.tomlfile import read_toml
 
 CASE = Path(__file__).resolve().parents[1] / "problems" / "cases" / "web-case1.toml"
 

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
-from workbench.spinweb.cases import load_case
+from workbench.spinweb.case import load_case
 from workbench.spinweb.models import HUB_COILED
 from workbench.spinweb.monte_carlo import monte_carlo, sample_cases
 

@@ -13,11 +13,10 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.solution import MeshIteration
 from workbench.ps.solve import solve
-from workbench.spinweb.ocp_case import load_web_ocp
+from workbench.spinweb.case import load_case
 
 CASE = Path(__file__).resolve().parents[1] / "problems" / "cases" / "web-case1.toml"
 TARGET_SECONDS = 10.0
@@ -25,7 +24,7 @@ TARGET_SECONDS = 10.0
 
 def main() -> None:
     start = time.perf_counter()
-    case = load_web_ocp(read_toml(CASE), str(CASE))
+    case = load_case(CASE)
     loaded = time.perf_counter()
     passes: list[MeshIteration] = []
     solution = solve(case.problem, SolveOptions(**case.solver.options()), progress=passes.append)

@@ -54,9 +54,9 @@ def fitted_law_table(fit: RunRecord) -> dict:
 
 def fe_case_with_law(fit: RunRecord) -> dict:
     """``fe-arms.toml`` with its law replaced by the fitted one."""
-    from workbench.spinweb.cases import read_case_file
+    from workbench.tomlfile import read_toml
 
-    data = dict(read_case_file(FE_CASE))
+    data = read_toml(FE_CASE)
     data["law"] = fitted_law_table(fit)
     data["case"] = {**data.get("case", {}), "name": f"fe-arms/{fit.payload['law']}"}
     return data

@@ -1,7 +1,7 @@
 """Web case 1 as every tool of the peer benchmark sees it (issue 4, "Peers").
 
 All tools start from the same :class:`~workbench.ocp.model.Problem`, read from
-``problems/cases/web-case1.toml`` (:func:`workbench.spinweb.ocp_case.load_web_ocp`): the peers read
+``problems/cases/web-case1.toml`` (:func:`workbench.spinweb.case.load_case`): the peers read
 its bounds, fixed end values and time bounds from it, evaluate its dynamics through
 ``phase.rhs(env, m)`` (the physics regime functions ``coiled_clockwise_rhs`` and
 ``straight_rhs``) with their own math namespace, and its Lagrange integrand M² through
@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
-from workbench.ocp.casefile import read_toml
 from workbench.ocp.model import Phase, Problem
 from workbench.ps.mesh_solve import SolveOptions
+from workbench.spinweb.case import load_case
 from workbench.spinweb.ocp import COIL_OFF, STATES, STRAIGHT
-from workbench.spinweb.ocp_case import WebOCPCase, load_web_ocp
+from workbench.spinweb.ocp_case import WebOCPCase
 
 #: The case file: its parameters, our first mesh and guess, and our solver settings.
 CASE_FILE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "web-case1.toml"
@@ -59,7 +59,7 @@ def our_options() -> SolveOptions:
 
 def case1() -> WebOCPCase:
     """Web case 1 as the workbench reads it (problem with the simulated first guess applied)."""
-    return load_web_ocp(read_toml(CASE_FILE), str(CASE_FILE))
+    return load_case(CASE_FILE)
 
 
 def case1_problem() -> tuple[Problem, float]:

@@ -13,10 +13,8 @@ from app import casework
 from app.equations import Code, Math, case_equations
 from app.mathml import ELEMENTS, to_mathml
 from workbench.errors import InputError
-from workbench.ocp.casefile import load_case_data
-from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.case import load_case
 from workbench.spinweb.fe.case import fe_section
-from workbench.spinweb.ocp_case import load_web_ocp
 
 
 def _cli_error(call) -> str:
@@ -33,16 +31,16 @@ def _edited(label: str, path: str, text: str, is_text: bool = False) -> tuple[di
 @pytest.mark.parametrize(
     "label,path,text,loader",
     [
-        ("cases/yoyo.toml", "parameters/initial_length/value", "1000", case_from_dict),
-        ("cases/web-mk.toml", "simulation/t_end", "-5", case_from_dict),
+        ("cases/yoyo.toml", "parameters/initial_length/value", "1000", load_case),
+        ("cases/web-mk.toml", "simulation/t_end", "-5", load_case),
         (
             "cases/web-case1.toml",
             "parameters/omega_min/value",
             "-1",
-            lambda d: load_web_ocp(d, "case"),
+            lambda d: load_case(d, "case"),
         ),
         ("cases/fe-yoyo.toml", "fe/mesh_width", "0", lambda d: fe_section(d["fe"])),
-        ("benchmarks/hager.toml", "phase/0/nodes", "1", lambda d: load_case_data(d, "case")),
+        ("benchmarks/hager.toml", "phase/0/nodes", "1", lambda d: load_case(d, "case")),
     ],
 )
 def test_validation_is_the_cli_loaders_and_names_the_field(label, path, text, loader):
@@ -95,7 +93,7 @@ def test_upload_is_parsed_by_toml_and_size_limited():
     too_big = text + "#" * casework.MAX_UPLOAD_BYTES
     with pytest.raises(InputError, match="larger than 64 kB"):
         casework.parse_upload(_upload(too_big), "big.toml")
-    with pytest.raises(InputError, match="invalid TOML"):
+    with pytest.raises(InputError, match="not valid TOML"):
         casework.parse_upload(_upload("[parameters\nweb_mass = 1"), "bad.toml")
     with pytest.raises(InputError, match="not a UTF-8 text file"):
         casework.parse_upload("data:x;base64,//79", "binary.toml")

@@ -15,7 +15,7 @@ from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
 from workbench.errors import InputError
-from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.case import load_case
 from workbench.spinweb.design.table import read_table
 from workbench.store import open_store
 
@@ -70,7 +70,7 @@ def test_invalid_parameter_shows_the_cli_message_beside_the_field(browser):
     data = case_data("yoyo")
     data["parameters"]["web_mass"]["value"] = -1
     with pytest.raises(InputError) as expected:  # the CLI's loader on the same edit
-        case_from_dict(data)
+        load_case(data)
     assert text == str(expected.value)
     assert "[parameters].web_mass" in text
     browser.wait_for_contains_text("#case-status", "invalid", timeout=10)

@@ -11,7 +11,7 @@ from sqlalchemy import text
 
 from workbench.batch import load_sweep, run_sweep, sweep_runs
 from workbench.errors import InputError
-from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.case import load_case
 from workbench.store import open_store
 
 
@@ -30,7 +30,7 @@ def test_a_20_point_sweep_completes_and_a_rerun_computes_nothing(tmp_path, store
     assert _runs_per_key(store) == {p.key: 1 for p in sweep.points}
     for point in sweep.points[::7]:  # each stored run equals the same case simulated here
         stored = store.load(report.run_ids[point.index])
-        direct = case_from_dict(point.case).run()
+        direct = load_case(point.case).run()
         assert stored.metrics["omega_final"] == direct.omega[-1]
         assert stored.trajectories["simulation"].t.iloc[-1] == point.values["simulation.t_end"]
         assert stored.payload["sweep"]["values"] == point.values

@@ -4,10 +4,10 @@ from pathlib import Path
 
 import pytest
 
-from workbench.ocp.casefile import read_toml
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.pipeline import nominal_reference
 from workbench.spinweb.design.reference import parameters_of_case
+from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from workbench.errors import InputError
-from workbench.spinweb.cases import case_from_dict
+from workbench.spinweb.case import load_case
 from workbench.spinweb.design.closed_loop import ClosedLoopOptions, fit_closed_loop
 from workbench.spinweb.design.curve_fit import fit_curve, trapezoid_weights
 from workbench.spinweb.design.families import family
@@ -86,7 +86,7 @@ def test_curve_fit_recovers_a_modified_mk_law(web_parameters):
 
 def test_spool_law_fitted_to_a_simulated_spool_run():
     truth = {"torque_max": 500.0, "release_time": 60.0, "ramp_time": 5.0}
-    case = case_from_dict(
+    case = load_case(
         {
             "model": {"kind": "spool-coiled"},
             "law": {"name": "spool-hedgepeth", **truth, "slow_rate": 0.3, "fast_rate": 1.5},

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from workbench.errors import InputError
-from workbench.ocp.casefile import load_case
+from workbench.spinweb.case import load_case
 
 BRACHISTOCHRONE = (
     Path(__file__).resolve().parents[2] / "problems" / "benchmarks" / "brachistochrone.toml"

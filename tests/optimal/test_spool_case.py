@@ -6,10 +6,9 @@ import numpy as np
 import pytest
 
 from workbench.mathns import NUMPY
-from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.numeric import PhaseFunctions
-from workbench.spinweb.ocp_case import load_web_ocp
+from workbench.spinweb.case import load_case
 from workbench.spinweb.spool_coiled import spool_rhs
 from workbench.spinweb.spool_ocp import DEPLOY, SpoolOCPCase
 
@@ -18,7 +17,7 @@ CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "spool-case.
 
 @pytest.fixture(scope="module")
 def spool():
-    case = load_web_ocp(read_toml(CASE), str(CASE))
+    case = load_case(CASE)
     return case, solve_on_mesh(case.problem, SolveOptions(refine=False))
 
 

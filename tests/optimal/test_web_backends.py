@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.transcription import Transcription
-from workbench.spinweb.ocp_case import load_web_ocp
+from workbench.spinweb.case import load_case
+from workbench.tomlfile import read_toml
 
 CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "web-case1.toml"
 
@@ -27,7 +27,7 @@ def coarse_case1():
     data = read_toml(CASE)
     data["ocp"]["coil_off_mesh"] = {"segments": 4, "nodes": 6, "grading": 1.25}
     data["ocp"]["straight_mesh"] = {"segments": 10, "nodes": 8}
-    case = load_web_ocp(data, str(CASE))
+    case = load_case(data, str(CASE))
     return case, solve_on_mesh(case.problem, SolveOptions(solver="ipopt", refine=False))
 
 

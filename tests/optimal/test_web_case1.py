@@ -6,21 +6,21 @@ import numpy as np
 import pytest
 
 from workbench.laws import make_law
-from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solve import solve
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb.case import load_case
 from workbench.spinweb.models import MODELS, hub_coiled_initial_state
 from workbench.spinweb.ocp import COIL_OFF, STRAIGHT
-from workbench.spinweb.ocp_case import load_web_ocp, switching_violation
+from workbench.spinweb.ocp_case import switching_violation
 
 CASE = Path(__file__).resolve().parents[2] / "problems" / "cases" / "web-case1.toml"
 
 
 @pytest.fixture(scope="module")
 def case1():
-    case = load_web_ocp(read_toml(CASE), str(CASE))
+    case = load_case(CASE)
     solution = solve(case.problem, SolveOptions(**case.solver.options()))
     return case, solution
 

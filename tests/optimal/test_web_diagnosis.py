@@ -6,11 +6,11 @@ from pathlib import Path
 import pytest
 
 from workbench.mathns import NUMPY
-from workbench.ocp.casefile import read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.spinweb.case import load_case
 from workbench.spinweb.diagnosis import elastic_solve, momentum_budget
-from workbench.spinweb.ocp_case import load_web_ocp
 from workbench.spinweb.pipeline import continuation_solve, solve_web_case
+from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
 
@@ -20,7 +20,7 @@ def web_case(name: str = "web-case1", **parameters):
     for key, value in parameters.items():
         data["parameters"][key] = {"value": value}
     data["ocp"]["guess_torque_max"] = min(20e3, parameters.get("torque_bound", 20e3))
-    return load_web_ocp(data, name)
+    return load_case(data, name)
 
 
 def test_final_angular_momentum_of_the_straight_web_at_rest():

@@ -8,7 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from workbench.cli import app
-from workbench.spinweb.cases import load_case
+from workbench.spinweb.case import load_case
 
 CASES = "problems/cases"
 runner = CliRunner()

@@ -13,7 +13,7 @@ from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
 from workbench.spinweb import WebParameters
 from workbench.spinweb import hub_coiled as hc
-from workbench.spinweb.cases import case_from_dict, load_case
+from workbench.spinweb.case import load_case
 from workbench.spinweb.models import HUB_COILED, SPOOL_COILED, hub_coiled_initial_state
 from workbench.spinweb.monte_carlo import monte_carlo, sample_cases
 from workbench.spinweb.torque_requirements import least_deploying_torque, requirement_curve
@@ -125,7 +125,7 @@ def test_a_run_starting_inside_the_deployed_band_stops_after_the_hold_time():
 )
 def test_bad_case_input_is_one_clear_line(data, where):
     with pytest.raises(InputError) as caught:
-        case = case_from_dict(data)
+        case = load_case(data)
         case.run()
     assert str(caught.value).startswith(where)
     assert "\n" not in str(caught.value)
@@ -183,7 +183,7 @@ def test_spool_hedgepeth_deploys_to_full_length_and_tracks_the_rate_schedule():
         },
         "simulation": {"t_end": 400.0},
     }
-    result = case_from_dict(data).run()
+    result = load_case(data).run()
     assert result.status == "ok" and "fully deployed" in result.message
     assert result.states["L"][-1] == pytest.approx(WebParameters().max_length_value, rel=1e-9)
     slow = (result.t > 20.0) & (result.t < 60.0)

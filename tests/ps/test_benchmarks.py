@@ -7,16 +7,17 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import fsolve
 
-from workbench.ocp.casefile import load_case
 from workbench.ocp.model import Mesh
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solve import solve
+from workbench.spinweb.case import load_case
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
 
 
 def _solve(name: str, **overrides):
-    problem, spec = load_case(BENCHMARKS / f"{name}.toml")
+    case = load_case(BENCHMARKS / f"{name}.toml")
+    problem, spec = case.problem, case.spec
     settings = spec.solver.options() | overrides
     return solve(problem, SolveOptions(**settings))
 
@@ -45,7 +46,8 @@ def test_hager_cost_and_costate_against_the_analytic_adjoint():
 
 
 def test_bryson_denham_after_refinement():
-    problem, spec = load_case(BENCHMARKS / "bryson_denham.toml")
+    case = load_case(BENCHMARKS / "bryson_denham.toml")
+    problem, spec = case.problem, case.spec
     problem.phases[0].mesh = Mesh.uniform(2, 4)  # coarse on purpose: refinement must act
     solution = solve(problem, SolveOptions(**spec.solver.options()))
     assert solution.status == "optimal"
@@ -57,7 +59,8 @@ def test_bryson_denham_after_refinement():
 
 def test_objective_tolerance_adds_a_confirmation_pass():
     """With objective_tol the mesh is accepted only once J settled between two passes."""
-    problem, spec = load_case(BENCHMARKS / "bryson_denham.toml")
+    case = load_case(BENCHMARKS / "bryson_denham.toml")
+    problem, spec = case.problem, case.spec
     problem.phases[0].mesh = Mesh.uniform(2, 4)
     plain = solve(problem, SolveOptions(**spec.solver.options()))
     settled = solve(problem, SolveOptions(**(spec.solver.options() | {"objective_tol": 1e-6})))

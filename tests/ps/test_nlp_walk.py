@@ -9,16 +9,17 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from workbench.ocp.casefile import load_case, load_case_data, read_toml
 from workbench.ocp.model import Problem
 from workbench.ps.casadi_algebra import CasadiAlgebra
 from workbench.ps.transcription import Transcription
+from workbench.spinweb.case import load_case
+from workbench.tomlfile import read_toml
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
 
 
 def two_phase_lander() -> Problem:
-    problem, _ = load_case(BENCHMARKS / "moon_lander_two_phase.toml")
+    problem = load_case(BENCHMARKS / "moon_lander_two_phase.toml").problem
     return problem.validate()
 
 
@@ -26,7 +27,7 @@ def hager_with_a_path_constraint() -> Problem:
     """Hager's problem (a Lagrange cost) with the path constraint x + u <= 2 (Eq. 3.60)."""
     data = read_toml(BENCHMARKS / "hager.toml")
     data["phase"][0]["path"] = [{"expr": "x + u", "upper": 2.0, "name": "x plus u"}]
-    problem, _ = load_case_data(data, "hager with a path constraint")
+    problem = load_case(data, "hager with a path constraint").problem
     return problem.validate()
 
 

@@ -7,16 +7,17 @@ import pytest
 from typer.testing import CliRunner
 
 from workbench.cli import app
-from workbench.ocp.casefile import load_case
 from workbench.ps.figures import solution_figure
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solve import solve
+from workbench.spinweb.case import load_case
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
 
 
 def _solve(name: str):
-    problem, spec = load_case(BENCHMARKS / f"{name}.toml")
+    case = load_case(BENCHMARKS / f"{name}.toml")
+    problem, spec = case.problem, case.spec
     return solve(problem, SolveOptions(**spec.solver.options()))
 
 

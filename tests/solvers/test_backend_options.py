@@ -4,8 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from workbench.ocp.casefile import load_case_data, read_toml
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.spinweb.case import load_case
+from workbench.tomlfile import read_toml
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
 
@@ -13,7 +14,8 @@ BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
 def benchmark_with(name: str, backend_options: dict):
     data = read_toml(BENCHMARKS / f"{name}.toml")
     data.setdefault("solver", {})["backend_options"] = backend_options
-    problem, spec = load_case_data(data, f"{name}.toml")
+    case = load_case(data, f"{name}.toml")
+    problem, spec = case.problem, case.spec
     return problem.validate(), SolveOptions(**{**spec.solver.options(), "refine": False})
 
 

@@ -13,11 +13,11 @@ import pytest
 
 from solvers import BACKENDS, NLPOptions
 from workbench.mathns import casadi_namespace
-from workbench.ocp.casefile import load_case
 from workbench.ocp.model import Mesh, Problem
 from workbench.ps.guess import initial_values, phase_guesses
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.transcription import Transcription
+from workbench.spinweb.case import load_case
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
 ALTERNATIVES = ("sqp", "cyipopt", "pyomo")
@@ -25,7 +25,7 @@ PROBLEMS = ("brachistochrone", "hager", "double_integrator")
 
 
 def benchmark(name: str) -> Problem:
-    problem, _ = load_case(BENCHMARKS / f"{name}.toml")
+    problem = load_case(BENCHMARKS / f"{name}.toml").problem
     return problem.validate()
 
 
@@ -80,7 +80,7 @@ def vector_field_two_phase_lander() -> Problem:
     The burn phase's thrust is ``fmin(thrust_max, thrust_max / m)`` (= thrust_max while m ≤ 1),
     so a namespace function the Pyomo backend builds itself is on the solution path.
     """
-    problem, _ = load_case(BENCHMARKS / "moon_lander_two_phase.toml")
+    problem = load_case(BENCHMARKS / "moon_lander_two_phase.toml").problem
     coast, burn = problem.phases
     coast.set_dynamics(lambda env, m: {"h": env["v"], "v": -1.0 + 0 * env["v"], "m": 0.0})
 

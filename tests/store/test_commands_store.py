@@ -7,7 +7,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from workbench.cli import app
-from workbench.spinweb.cases import load_case
+from workbench.spinweb.case import load_case
 from workbench.store import open_store
 
 ROOT = Path(__file__).resolve().parents[2]

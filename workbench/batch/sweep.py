@@ -32,7 +32,6 @@ from __future__ import annotations
 import copy
 import itertools
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -42,6 +41,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from workbench.errors import InputError, input_error_from
 from workbench.jobs import job_inputs, job_module, load_job
 from workbench.store import run_key
+from workbench.tomlfile import read_toml
 
 COMMANDS = ("solve", "simulate", "fit", "robust", "fe")
 Scalar = float | int | str | bool
@@ -204,12 +204,7 @@ def load_sweep(path: str | Path) -> Sweep:
     """Read, validate and expand a sweep file; InputError naming the field on bad input."""
     path = Path(path)
     where = str(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(where, "file not found", "give the path of a sweep file") from None
-    except tomllib.TOMLDecodeError as error:
-        raise InputError(where, f"not valid TOML: {error}") from None
+    data = read_toml(path)
     spec = _validated_file(data, where)
     case_path = (path.parent / spec.case).resolve()
     if not case_path.is_file():

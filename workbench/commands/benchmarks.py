@@ -14,9 +14,9 @@ from rich.console import Console
 from rich.table import Table
 
 import problems
-from workbench.ocp.casefile import load_case
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solve import solve
+from workbench.spinweb.case import load_case
 
 BENCHMARK_DIR = Path(problems.__file__).resolve().parent / "benchmarks"
 
@@ -38,7 +38,8 @@ def benchmark_table() -> tuple[Table, bool]:
         table.add_column(column, justify="left" if column in {"problem", "status"} else "right")
     all_ok = True
     for path in sorted(BENCHMARK_DIR.glob("*.toml")):
-        problem, spec = load_case(path)
+        case = load_case(path)
+        problem, spec = case.problem, case.spec
         start = time.perf_counter()
         solution = solve(problem, SolveOptions(**spec.solver.options()))
         seconds = time.perf_counter() - start

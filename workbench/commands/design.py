@@ -85,10 +85,10 @@ def design_command(
     case, options, source, extra = fit_inputs(target, law, "closed-loop", db)
     options = {k: v for k, v in options.items() if k != "mode"} | {"objective": objective}
     if fe is not None:
-        from workbench.spinweb.fe.case import fe_case_data, fe_case_from_dict
+        from workbench.spinweb.case import case_data, load_case
 
-        options["fe_case"] = fe_case_data(fe)  # its content, so an edited file is a new run
-        fe_case_from_dict(options["fe_case"], fe.parent)  # validated before the design
+        options["fe_case"] = case_data(fe, as_fe=True)  # its content: an edited file is a new run
+        load_case(options["fe_case"], str(fe), fe.parent)  # validated before the design
     if front is not None:
         options["front"] = True
     if robust is not None:

@@ -17,7 +17,7 @@ from workbench.store.keys import json_safe
 
 def fit_inputs(target: str, law: str, mode: str, db: str | None):
     """(case dict, options, source, extra) for a .toml case path or a stored solve run id."""
-    from workbench.ocp.casefile import read_toml
+    from workbench.tomlfile import read_toml
 
     options = {"law": law, "mode": mode}
     if target.endswith(".toml"):

@@ -66,8 +66,8 @@ def robust_command(
     """Success probability (95 % CI) of LAW under the uncertainty set, and the margin curves.
 
     Exit 0 when the lower bound of the success rate reaches the target, 1 when it does not."""
-    from workbench.ocp.casefile import read_toml
     from workbench.spinweb.design.families import family
+    from workbench.tomlfile import read_toml
 
     family(law)
     if samples < 1:

@@ -43,13 +43,13 @@ def simulate_command(
     force: ForceOption = False,
 ) -> None:
     """Simulate CASE.toml; exit 0 when the run finished, 1 if it diverged, 2 on bad input."""
-    from workbench.spinweb.cases import apply_overrides, read_case_file
+    from workbench.spinweb.case import case_data
 
     err = Console(stderr=True)
     settings = _parse_settings(set_ or [])
     if t_end is not None:
         settings["simulation.t_end"] = t_end
-    data = apply_overrides(read_case_file(case), law, settings)
+    data = case_data(case, law, settings)
     law_name = data.get("law", {}).get("name", "none")
     with err.status(f"simulating {case.name} with law {law_name!r}"):
         launched = launch(

@@ -44,7 +44,7 @@ def job_module(kind: str) -> ModuleType:
 def _read_case(case: str | Path | Mapping[str, Any], source: str) -> tuple[dict, str]:
     if isinstance(case, Mapping):
         return json_safe(dict(case)), source
-    from workbench.ocp.casefile import read_toml
+    from workbench.tomlfile import read_toml
 
     return json_safe(read_toml(case)), str(case)
 

@@ -56,10 +56,10 @@ def _from_fit_record(run_id: str, db: str | None, key: str):
 
 
 def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
+    from workbench.spinweb.case import WEB_OCP_KINDS, case_kind
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.pipeline import fit_law, nominal_reference, reference_from_case
     from workbench.spinweb.design.reference import parameters_of_case
-    from workbench.spinweb.ocp_case import is_web_ocp
 
     key = settings["law"]
     chosen = family(key)
@@ -70,7 +70,7 @@ def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
     parameters = parameters_of_case(case)
     name = case.get("case", {}).get("name", "")
     given = settings["parameters"]
-    if given is None and not is_web_ocp(case):
+    if given is None and case_kind(case) not in WEB_OCP_KINDS:
         table = dict(case.get("law", {}))
         if table.get("name") != chosen.law_name:
             raise InputError(

@@ -5,7 +5,8 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from workbench.spinweb.cases import PhysicsCase, _read_tabulated, case_from_dict
+from workbench.spinweb.case import load_case
+from workbench.spinweb.cases import PhysicsCase, _read_tabulated
 from workbench.store import RunRecord
 from workbench.store.keys import json_safe
 
@@ -22,7 +23,8 @@ def normalise(case: dict, source: str) -> dict:
 
 
 def load(case: dict, source: str) -> PhysicsCase:
-    return case_from_dict(case, case_folder(source))
+    """The physics case, paths relative to the case file."""
+    return load_case(case, source, case_folder(source), kinds=("physics",))
 
 
 def execute(

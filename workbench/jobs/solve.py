@@ -7,7 +7,6 @@ A warm start passes ``previous=`` a neighbouring :class:`~workbench.ps.solution.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from typing import Any
 
 from workbench.errors import InputError
@@ -20,31 +19,11 @@ OPTIONS = {"solver": "ipopt", "mesh_tol": None, "refine": True}
 METRICS = ("objective", "iterations", "solve_seconds", "setup_seconds", "max_defect")
 
 
-@dataclass
-class LoadedOCP:
-    """A validated OCP case: the problem, its solver defaults, the extra summary (web cases)."""
+def load(case: dict, source: str):
+    """The case as an :class:`~workbench.spinweb.case.OCPCase` (InputError for other kinds)."""
+    from workbench.spinweb.case import OCP_KINDS, load_case
 
-    name: str
-    problem: Any
-    solver: Any
-    extra: Any
-    units: dict[str, str] | None = None
-    #: A web or spool case; its ``.solve`` is the case's pipeline. None: plain ``solve``.
-    web_case: Any = None
-
-
-def load(case: dict, source: str) -> LoadedOCP:
-    from workbench.ocp.casefile import load_case_data
-    from workbench.spinweb.ocp_case import is_web_ocp, load_web_ocp
-
-    if is_web_ocp(case):
-        web_case = load_web_ocp(case, source)
-        problem = web_case.problem
-        return LoadedOCP(
-            problem.name, problem, web_case.solver, web_case.summary, web_case.units, web_case
-        )
-    problem, spec = load_case_data(case, source)
-    return LoadedOCP(problem.name, problem, spec.solver, None)
+    return load_case(case, source, kinds=OCP_KINDS)
 
 
 def check_solver(name: str) -> None:
@@ -56,7 +35,7 @@ def check_solver(name: str) -> None:
         )
 
 
-def solve_options(loaded: LoadedOCP, settings: dict, verbose: bool):
+def solve_options(loaded, settings: dict, verbose: bool):
     from workbench.ps.mesh_solve import SolveOptions
 
     values = loaded.solver.options()
@@ -80,8 +59,6 @@ def execute(
     Metrics: objective, iterations, solve/setup seconds, max_defect, hamiltonian_variation and,
     for web cases, switch_time, torque_peak, omega_min; one trajectory per phase.
     """
-    from workbench.ps.solve import solve
-
     settings = checked_options(options, OPTIONS, "solve")
     check_solver(settings["solver"])
     start = time.perf_counter()
@@ -96,13 +73,10 @@ def execute(
             fraction = item.iteration / max(solver_options.max_mesh_iterations, 1)
             progress(min(fraction, 1.0), f"mesh pass {item.iteration}: error {item.max_error:.1e}")
 
-    if loaded.web_case is not None:
-        solution = loaded.web_case.solve(solver_options, report, previous=previous)
-    else:
-        solution = solve(loaded.problem, solver_options, previous=previous, progress=report)
+    solution = loaded.solve(solver_options, report, previous=previous)
     summary = solution.summary()
-    if loaded.extra is not None and solution.phases:
-        summary.update(loaded.extra(solution))
+    if solution.phases:
+        summary.update(loaded.summary(solution))
     summary = json_safe(summary)
     metrics = scalar_metrics({k: summary[k] for k in METRICS})
     metrics["hamiltonian_variation"] = float(solution.hamiltonian_variation())

@@ -1,6 +1,7 @@
 """TOML case files → validated :class:`~workbench.ocp.model.Problem` (schema in the README).
 
-The file is read with :mod:`tomllib`, its shape checked by pydantic models (unknown keys are
+The file is read by :func:`workbench.tomlfile.read_toml` (through the front door
+:func:`workbench.spinweb.case.load_case`), its shape checked by pydantic models (unknown keys are
 errors, so typos do not pass silently), and every expression string goes through the allowlisted
 parser of :mod:`workbench.ocp.parse`.  Numbers may be written as expressions of the constants
 (``lower = "-pi/2"``).  Any problem raises a one-line :class:`~workbench.errors.InputError`
@@ -10,9 +11,9 @@ naming the file and the field.
 from __future__ import annotations
 
 import math
-import tomllib
-from pathlib import Path
-from typing import Any
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -20,6 +21,9 @@ from workbench.errors import InputError, input_error_from
 from workbench.mathns import NUMPY
 from workbench.ocp.model import Bound, Constraint, Mesh, Phase, PhaseTime, Problem, Variable
 from workbench.ocp.parse import parse_expression
+from workbench.ps.mesh_solve import SolveOptions
+from workbench.ps.solution import MeshIteration, Solution
+from workbench.ps.solve import solve
 
 Number = float | str
 #: Case-file keys that were renamed, (table, old key) -> new key: an old key is a one-line error.
@@ -309,7 +313,40 @@ class _Builder:
         return phase
 
 
-def load_case_data(data: dict[str, Any], source: str = "case") -> tuple[Problem, CaseSpec]:
+@dataclass
+class BenchmarkCase:
+    """A loaded generic OCP case file (``[case] kind = "ocp"``): the problem and its spec."""
+
+    problem: Problem
+    spec: CaseSpec
+
+    kind: ClassVar[str] = "ocp"
+    #: Generic cases carry no units.
+    units: ClassVar[dict[str, str] | None] = None
+
+    @property
+    def name(self) -> str:
+        return self.problem.name
+
+    @property
+    def solver(self) -> SolverSpec:
+        return self.spec.solver
+
+    def solve(
+        self,
+        options: SolveOptions,
+        progress: Callable[[MeshIteration], None] | None = None,
+        previous: Solution | None = None,
+    ) -> Solution:
+        """A direct solve with hp refinement (:func:`workbench.ps.solve.solve`)."""
+        return solve(self.problem, options, previous=previous, progress=progress)
+
+    def summary(self, solution: Solution) -> dict[str, Any]:
+        """No figures beyond the generic solution summary."""
+        return {}
+
+
+def benchmark_case(data: dict[str, Any], source: str = "case") -> BenchmarkCase:
     """Validate parsed TOML data and build the problem (``source`` names it in messages)."""
     for (table, old), new in RENAMED_KEYS.items():
         if old in data.get(table, {}):
@@ -318,20 +355,4 @@ def load_case_data(data: dict[str, Any], source: str = "case") -> tuple[Problem,
         spec = CaseSpec.model_validate(data)
     except ValidationError as error:
         raise input_error_from(error, source, separator=": ") from None
-    return _Builder(spec, source).build(), spec
-
-
-def read_toml(path: str | Path) -> dict[str, Any]:
-    """Parse a TOML file; one-line InputError when it is missing or malformed."""
-    path = Path(path)
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(str(path), "file not found") from None
-    except tomllib.TOMLDecodeError as error:
-        raise InputError(str(path), f"not valid TOML: {error}") from None
-
-
-def load_case(path: str | Path) -> tuple[Problem, CaseSpec]:
-    """Read, validate and build the case file at ``path``."""
-    return load_case_data(read_toml(path), str(path))
+    return BenchmarkCase(_Builder(spec, source).build(), spec)

@@ -2,7 +2,7 @@
 
 Schema (every section optional, unknown keys rejected)::
 
-    [case]        name, description
+    [case]        kind = "physics", name, description
     [model]       kind = "hub-coiled" | "spool-coiled"; pattern = "star" | ...;
                   coiling = "clockwise" | "counterclockwise"
     [parameters]  WebParameters fields, each a number or { value = ..., source = "thesis" |
@@ -15,7 +15,8 @@ Schema (every section optional, unknown keys rejected)::
     [requirements] the design requirements (:mod:`workbench.spinweb.requirements`)
 
 :func:`model_section_from_table` and :func:`~workbench.spinweb.parameters.web_parameters_from_table`
-are reusable by other case formats (the optimal-control cases).
+are reusable by other case formats (the optimal-control cases).  Files are read and dispatched
+by the front door :func:`workbench.spinweb.case.load_case`.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError
@@ -95,6 +96,8 @@ class PhysicsCase:
     simulation: SimulationOptions
     requirements: Requirements
 
+    kind: ClassVar[str] = "physics"
+
     def initial_state(self, parameters: WebParameters | None = None) -> tuple[list[float], str]:
         """(x0, regime) for this case's (or the given, e.g. dispersed) parameters."""
         parameters = parameters or self.parameters
@@ -113,6 +116,10 @@ class PhysicsCase:
         model = MODELS[self.model.kind]
         return simulate(model, self.parameters.constants(), self.law, x0, regime, self.simulation)
 
+    def summary(self, result: SimulationResult) -> dict[str, Any]:
+        """The figures of a simulation of this case (``workbench simulate --json``)."""
+        return result.summary()
+
 
 def _read_tabulated(law: dict[str, Any], base: Path) -> None:
     """Replace ``file = "..."`` of a tabulated law by its ``times`` and ``torques`` columns."""
@@ -126,7 +133,7 @@ def _read_tabulated(law: dict[str, Any], base: Path) -> None:
         ) from None
 
 
-def case_from_dict(data: Mapping[str, Any], base: Path | None = None) -> PhysicsCase:
+def physics_case(data: Mapping[str, Any], base: Path | None = None) -> PhysicsCase:
     """Build a :class:`PhysicsCase` from a parsed case (paths relative to ``base``)."""
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
@@ -205,22 +212,3 @@ def apply_overrides(
                 raise InputError(f"--set {key}", f"{part!r} is not a table")
         node[path[-1]] = value
     return out
-
-
-def read_case_file(path: str | Path) -> dict[str, Any]:
-    """Parse a TOML case file; InputError on a missing file or bad TOML."""
-    path = Path(path)
-    try:
-        return tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError(str(path), "file not found", "give the path of a case file") from None
-    except tomllib.TOMLDecodeError as error:
-        raise InputError(str(path), f"invalid TOML: {error}") from None
-
-
-def load_case(
-    path: str | Path, law_name: str | None = None, settings: Mapping[str, Any] | None = None
-) -> PhysicsCase:
-    """Load, override and validate a physics case file."""
-    data = apply_overrides(read_case_file(path), law_name, settings)
-    return case_from_dict(data, Path(path).parent)

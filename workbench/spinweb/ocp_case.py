@@ -2,7 +2,7 @@
 
 Sections (unknown ones are errors)::
 
-    [case]        name, description
+    [case]        kind = "web-ocp" (hub-coiled) or "spool-ocp" (spool-coiled), name, description
     [model]       kind = "hub-coiled" (coiling = "clockwise") or "spool-coiled", pattern
                   (as physics cases); a spool case's [ocp] is a SpoolOCPSection
     [parameters]  WebParameters entries, numbers or { value, source = "thesis"|"assumption" };
@@ -12,15 +12,16 @@ Sections (unknown ones are errors)::
     [solver]      the generic solver defaults (mesh_tol, max_mesh_iterations, ...)
     [requirements] the design requirements (:mod:`workbench.spinweb.requirements`)
 
-:func:`load_web_ocp` returns the problem with its simulated first guess applied, the solver
-defaults, and a function adding the web-specific figures to a solution summary.
+:func:`web_ocp_case` (called by the front door :func:`workbench.spinweb.case.load_case`) returns
+the problem with its simulated first guess applied, the solver defaults, and the web-specific
+figures of a solution summary.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -33,6 +34,7 @@ from workbench.ps.solution import MeshIteration, Solution
 from .cases import CaseSection, _validated, model_section_from_table
 from .ocp import COIL_OFF, OCPSection, apply_simulation_guess, guess_simulation, web_ocp
 from .parameters import WebParameters, web_parameters_from_table
+from .pipeline import solve_web_case
 from .requirements import requirements_from_table
 from .spool_ocp import SpoolOCPCase, SpoolOCPSection, build_spool_case
 
@@ -49,8 +51,18 @@ class WebOCPCase:
     solver: SolverSpec
     guess_switch_time: float
 
+    kind: ClassVar[str] = "web-ocp"
     #: SI units of the states and the control, for axis titles.
-    units = {"omega": "rad/s", "alpha": "rad", "alpha_dot": "rad/s", "torque": "N m"}
+    units: ClassVar[dict[str, str]] = {
+        "omega": "rad/s",
+        "alpha": "rad",
+        "alpha_dot": "rad/s",
+        "torque": "N m",
+    }
+
+    @property
+    def name(self) -> str:
+        return self.problem.name
 
     def solve(
         self,
@@ -59,8 +71,6 @@ class WebOCPCase:
         previous: Solution | None = None,
     ) -> Solution:
         """The robust pipeline: budget check, continuation, diagnosis (``.pipeline``)."""
-        from .pipeline import solve_web_case
-
         return solve_web_case(self, options, progress, previous=previous)
 
     def summary(self, solution: Solution) -> dict[str, Any]:
@@ -104,13 +114,9 @@ def switching_violation(solution: Solution, torque_bound: float) -> float | None
     return float(breaches.max() / scale) if breaches.size else 0.0
 
 
-def is_web_ocp(data: Mapping[str, Any]) -> bool:
-    """Whether parsed TOML data is a web OCP case (it has an ``[ocp]`` table)."""
-    return "ocp" in data
-
-
-def load_web_ocp(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | SpoolOCPCase:
-    """Validate a parsed web OCP case and build its problem with the simulated first guess."""
+def web_ocp_case(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | SpoolOCPCase:
+    """Validate a parsed web or spool OCP case (the ``[model]`` kind picks which) and build its
+    problem with the simulated first guess."""
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise InputError(

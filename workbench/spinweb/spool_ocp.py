@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -129,8 +129,9 @@ class SpoolOCPCase:
     ocp: SpoolOCPSection
     solver: SolverSpec
 
+    kind: ClassVar[str] = "spool-ocp"
     #: SI units of the states and controls, for axis titles.
-    units = {
+    units: ClassVar[dict[str, str]] = {
         "omega": "rad/s",
         "phi": "rad",
         "phi_dot": "rad/s",
@@ -139,6 +140,10 @@ class SpoolOCPCase:
         "torque": "N m",
         "tension": "N",
     }
+
+    @property
+    def name(self) -> str:
+        return self.problem.name
 
     def solve(
         self,

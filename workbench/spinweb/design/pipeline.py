@@ -43,13 +43,12 @@ def reference_from_case(
 ) -> ReferenceTrajectory:
     """Solve a web or spool OCP case, or simulate a spool physics case, as the reference."""
     from workbench.ps.mesh_solve import SolveOptions
-    from workbench.spinweb.cases import case_from_dict
-    from workbench.spinweb.ocp_case import is_web_ocp, load_web_ocp
+    from workbench.spinweb.case import WEB_OCP_KINDS, case_kind, load_case
 
     started = time.perf_counter()
     name = case.get("case", {}).get("name", "")
-    if is_web_ocp(case):
-        web_case = load_web_ocp(case, source)
+    if case_kind(case) in WEB_OCP_KINDS:
+        web_case = load_case(case, source)
         options = SolveOptions(**{**web_case.solver.options(), "verbose": False})
         solution = web_case.solve(options)
         if solution.status != "optimal":
@@ -58,7 +57,7 @@ def reference_from_case(
             )
         reference = from_solution(solution, web_case.parameters, name)
     else:
-        physics = case_from_dict(case)
+        physics = load_case(case, source, kinds=("physics",))
         law = innermost(physics.law)
         if physics.model.kind != "spool-coiled" or not isinstance(law, SpoolHedgepethLaw):
             raise InputError(

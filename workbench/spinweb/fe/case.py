@@ -2,8 +2,8 @@
 
 The web, hub, start and law come from the same ``[parameters]`` and ``[law]`` tables the
 analytical model reads, so one file drives both models; ``[fe]`` adds the mesh, material,
-folding and run options.  ``--set fe.KEY=VALUE`` edits the ``[fe]`` table, other keys go to the
-physics case.
+folding and run options (``[case] kind = "fe"``).  ``--set fe.KEY=VALUE`` edits the ``[fe]``
+table, other keys go to the physics case (:func:`overridden_fe_data`).
 """
 
 from __future__ import annotations
@@ -11,22 +11,24 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from workbench.errors import input_error_from
-from workbench.spinweb.cases import PhysicsCase, apply_overrides, case_from_dict, read_case_file
+from workbench.spinweb.cases import PhysicsCase, apply_overrides, physics_case
 from workbench.spinweb.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
 from workbench.spinweb.fe.mesh import square_net
 from workbench.spinweb.fe.model import FEModel, web_model
+from workbench.spinweb.fe.run import run_case
+from workbench.spinweb.fe.simulate import FEResult
 
 CORNERS = 4
 
 
 class FESection(BaseModel):
-    """The ``[fe]`` table (REFERENCES §6 defaults)."""
+    """The ``[fe]`` table (docs/references.md §6 defaults)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -53,6 +55,16 @@ class FECase:
     name: str
     physics: PhysicsCase
     fe: FESection
+
+    kind: ClassVar[str] = "fe"
+
+    def run(self, t_end: float | None = None, progress: bool = False) -> FEResult:
+        """The FE simulation of the case (:func:`workbench.spinweb.fe.run.run_case`)."""
+        return run_case(self, t_end, progress)
+
+    def summary(self, result: FEResult) -> dict[str, Any]:
+        """The figures of an FE run (``workbench fe --json``)."""
+        return dict(result.summary)
 
     def folded_web(self) -> FoldedWeb:
         p, fe = self.physics.parameters, self.fe
@@ -88,12 +100,12 @@ def fe_section(table: Mapping[str, Any]) -> FESection:
         raise input_error_from(error, "[fe]", fix, FESection.model_fields) from None
 
 
-def fe_case_data(
-    path: str | Path, law_name: str | None = None, settings: Mapping[str, Any] | None = None
+def overridden_fe_data(
+    data: Mapping[str, Any], law_name: str | None = None, settings: Mapping[str, Any] | None = None
 ) -> dict:
-    """An FE case file as a dict with ``--law`` and ``--set`` applied (``fe.*`` keys edit
-    ``[fe]``, the others the physics tables)."""
-    data = dict(read_case_file(path))
+    """An FE case dict with ``--law`` and ``--set`` applied (``fe.*`` keys edit ``[fe]``, the
+    others the physics tables)."""
+    data = dict(data)
     fe_table = dict(data.pop("fe", {}))
     physics_settings = {}
     for key, value in (settings or {}).items():
@@ -104,14 +116,7 @@ def fe_case_data(
     return {**apply_overrides(data, law_name, physics_settings), "fe": fe_table}
 
 
-def fe_case_from_dict(data: Mapping[str, Any], base: Path) -> FECase:
+def fe_case(data: Mapping[str, Any], base: Path | None = None) -> FECase:
     """The FE case of a case dict; relative paths in it resolve against ``base``."""
-    physics = case_from_dict({k: v for k, v in data.items() if k != "fe"}, base)
+    physics = physics_case({k: v for k, v in data.items() if k != "fe"}, base)
     return FECase(name=physics.name, physics=physics, fe=fe_section(data.get("fe", {})))
-
-
-def load_fe_case(
-    path: str | Path, law_name: str | None = None, settings: Mapping[str, Any] | None = None
-) -> FECase:
-    """Load an FE case file with ``--law`` and ``--set`` overrides applied."""
-    return fe_case_from_dict(fe_case_data(path, law_name, settings), Path(path).parent)

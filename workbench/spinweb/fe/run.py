@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from workbench.spinweb.fe.case import FECase
 from workbench.spinweb.fe.simulate import FEResult, simulate, time_step
 from workbench.spinweb.fe.torque_codes import compile_law
+
+if TYPE_CHECKING:  # FECase.run calls run_case
+    from workbench.spinweb.fe.case import FECase
 
 
 def summarise(result: FEResult) -> dict:
