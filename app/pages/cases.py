@@ -162,7 +162,9 @@ def _equations(data: dict) -> list[html.Div]:
 )
 def load_case(label, contents, filename, current):
     """A case from the list (or the session's edited copy of it) or from an upload, with its
-    equations (in the same response: no second round trip for them)."""
+    equations (in the same response: no second round trip for them).  An empty choice (a
+    stored run no longer among the listed ones) keeps the session's current case."""
+    label = label or (current or {}).get("label") or DEFAULT_CASE
     try:
         if ctx.triggered_id == "case-upload" and contents:
             label = f"upload:{filename}"
