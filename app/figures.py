@@ -2,8 +2,8 @@
 
 A run's trajectories come from its :class:`~workbench.store.RunRecord`: a solve has one frame
 per phase (columns t, omega, alpha, alpha_dot, M, hamiltonian, ...), a simulation one
-"simulation" frame (t, omega, alpha, alpha_dot, torque, L, tension, power, regime), a fit its
-"closed_loop" and "optimal" frames, an FE run its history (t, omega, torque, ...).
+"simulation" frame (t, omega, alpha, alpha_dot, torque, L, tension, power, regime), a fit or a
+design its "closed_loop" and "optimal" frames, an FE run its history (t, omega, torque, ...).
 """
 
 from __future__ import annotations
@@ -15,6 +15,8 @@ import pandas as pd
 import plotly.graph_objects as go
 import plotly.io as pio
 from plotly.colors import qualitative
+
+from .requirement_lines import requirement_traces
 
 #: Quantity -> (column names it may have, axis title with unit).
 QUANTITIES = {
@@ -89,8 +91,70 @@ def axis_title(quantity: str) -> str:
     return QUANTITIES[quantity][1] if quantity in QUANTITIES else f"{quantity} [case units]"
 
 
+def short_id(record) -> str:
+    return str(record.run_id)[:8]
+
+
+def title_of(record) -> str:
+    """What a run is: its law for a fit or design ("mk-power, designed for effort",
+    "mk-power, closed-loop fit"), else its case and kind ("yoyo simulate")."""
+    payload = record.payload or {}
+    law = payload.get("law")
+    if record.kind == "design" and law:
+        return f"{law}, designed for {payload.get('objective', '?')}"
+    if record.kind == "fit" and law:
+        return f"{law}, {payload.get('mode', '?')} fit"
+    return f"{record.case_name} {record.kind}"
+
+
 def label_of(record) -> str:
-    return f"{record.case_name} {record.kind} {str(record.run_id)[:8]}"
+    """The run's title with its short id as a suffix (legends, headings, messages)."""
+    return f"{title_of(record)} · {short_id(record)}"
+
+
+#: The histories of fits and designs that are the OCP's optimal solution (drawn once per
+#: distinct solution, black dashed, whatever the number of laws fitted or designed to it).
+OPTIMAL = "optimal"
+OPTIMAL_LINE = {"color": "black", "dash": "dash"}
+
+
+def _optimal_key(frame: pd.DataFrame) -> int:
+    """Identity of an optimal history (its samples), so that copies draw once."""
+    return int(pd.util.hash_pandas_object(frame, index=False).sum())
+
+
+def overlay_histories(records: Sequence) -> list[dict]:
+    """(name, frame, line, group) of each history to draw: every run's own histories in the
+    run's colour (solid, dash, ... per history), each distinct optimal solution once."""
+    dashes = ("solid", "dash", "dot", "dashdot")
+    histories, seen = [], set()
+    for index, record in enumerate(records):
+        color = COLORS[index % len(COLORS)]
+        own = [(name, frame) for name, frame in series_of(record) if name != OPTIMAL]
+        for number, (name, frame) in enumerate(own):
+            line = {"color": color, "dash": dashes[number % len(dashes)]}
+            histories.append(
+                {
+                    "name": f"{title_of(record)} · {name} · {short_id(record)}",
+                    "frame": frame,
+                    "line": line,
+                    "group": f"{record.run_id}-{name}",
+                }
+            )
+        frame = record.trajectories.get(OPTIMAL)
+        if record.kind in ("fit", "design") and frame is not None and "t" in frame:
+            key = _optimal_key(frame)
+            if key not in seen:
+                seen.add(key)
+                histories.append(
+                    {
+                        "name": f"optimal solution · {record.case_name}",
+                        "frame": frame,
+                        "line": OPTIMAL_LINE,
+                        "group": f"optimal-{key}",
+                    }
+                )
+    return histories
 
 
 def _stacked_axes(rows: Sequence[str], gap: float = 0.03) -> dict:
@@ -126,9 +190,12 @@ def thinned(values: np.ndarray) -> np.ndarray:
     return picked if (len(values) - 1) % stride == 0 else np.append(picked, values[-1:])
 
 
-def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -> go.Figure:
+def overlay_figure(
+    records: Sequence, quantities: Iterable[str] | None = None, limits: bool = False
+) -> go.Figure:
     """The chosen quantities against time, one row each, every run and history overlaid;
-    dotted vertical lines mark each run's phase switch and events."""
+    dotted vertical lines mark each run's phase switch and events; with ``limits``, the
+    requirement limits of fits and designs (:func:`app.requirement_lines.requirement_traces`)."""
     wanted = list(quantities or QUANTITIES)
     present = [
         q
@@ -136,32 +203,33 @@ def overlay_figure(records: Sequence, quantities: Iterable[str] | None = None) -
         if any(column(frame, q) is not None for r in records for _, frame in series_of(r))
     ]
     rows = present or other_columns(records) or ["omega"]
-    dashes = ("solid", "dash", "dot", "dashdot")
     traces, shapes, notes = [], [], []
+    for history in overlay_histories(records):
+        frame, shown = history["frame"], False
+        for row, quantity in enumerate(rows, start=1):
+            values = column(frame, quantity)
+            if values is None:
+                continue
+            suffix = "" if row == 1 else str(row)
+            traces.append(
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "x": thinned(frame["t"].to_numpy()),
+                    "y": thinned(values.to_numpy()),
+                    "xaxis": f"x{suffix}",
+                    "yaxis": f"y{suffix}",
+                    "line": history["line"],
+                    "name": history["name"],
+                    "legendgroup": history["group"],
+                    "showlegend": not shown,
+                }
+            )
+            shown = True
+    if limits:
+        traces += requirement_traces(records, rows)
     for index, record in enumerate(records):
         color = COLORS[index % len(COLORS)]
-        for number, (name, frame) in enumerate(series_of(record)):
-            shown = False
-            for row, quantity in enumerate(rows, start=1):
-                values = column(frame, quantity)
-                if values is None:
-                    continue
-                suffix = "" if row == 1 else str(row)
-                traces.append(
-                    {
-                        "type": "scatter",
-                        "mode": "lines",
-                        "x": thinned(frame["t"].to_numpy()),
-                        "y": thinned(values.to_numpy()),
-                        "xaxis": f"x{suffix}",
-                        "yaxis": f"y{suffix}",
-                        "line": {"color": color, "dash": dashes[number % len(dashes)]},
-                        "name": f"{label_of(record)} · {name}",
-                        "legendgroup": f"{record.run_id}-{name}",
-                        "showlegend": not shown,
-                    }
-                )
-                shown = True
         for t, text in event_times(record):
             shapes.append(
                 {

@@ -1,9 +1,11 @@
-"""Laws: fitted parameters and validation metrics of fit runs, robustness success rate with its
-95 % interval and the margin curves of robust runs, torque and power requirement curves."""
+"""Laws: fitted and designed laws by name with their verdicts (pass/fail badge, a table of each
+requirement's value, limit and margin), parameters and validation metrics; their closed loops
+against the optimal solution (drawn once) with the requirement limits; the trade-off front of
+design runs; robustness success rate with its 95 % interval and margin curves; and the
+"design to this case" action (:mod:`app.design_action`)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
 from typing import Any
 
 import dash
@@ -13,11 +15,13 @@ from dash import Input, Output, callback, dcc, html
 
 from workbench.errors import InputError
 
-from ..figures import LAYOUT, column, label_of, overlay_figure
-from ..layout import run_options, split_ids, table
+from ..design_action import design_panel
+from ..figures import LAYOUT, label_of
+from ..law_views import JUDGED_KINDS, law_panel, laws_comparison
+from ..layout import run_options, split_ids
 from ..records import load_records, recent_runs
 
-LAW_KINDS = ("fit", "robust")
+LAW_KINDS = ("fit", "design", "robust")
 MARGIN_AXES = {"delay": "actuator delay [s]", "scale": "M̂ scale factor [-]"}
 
 
@@ -28,7 +32,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
             html.H2("Laws"),
             html.Div(
                 [
-                    html.Label("Fit and robustness runs"),
+                    html.Label("Fit, design and robustness runs"),
                     dcc.Dropdown(
                         id="laws-runs",
                         options=run_options(recent_runs(chosen, LAW_KINDS)),
@@ -39,6 +43,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                 className="panel",
             ),
             html.Div(laws_content(chosen), id="laws-content"),
+            design_panel(),
         ]
     )
 
@@ -86,64 +91,6 @@ def margin_figure(axis: str, record) -> go.Figure | None:
     return fig
 
 
-def _parameter_rows(payload: Mapping[str, Any]) -> list[dict[str, Any]]:
-    units = payload.get("units", {}) or {}
-    sensitivity = payload.get("sensitivity", {}) or {}
-    rows = []
-    for name, value in (payload.get("parameters", {}) or {}).items():
-        row = {"parameter": name, "value": value, "unit": units.get(name, "")}
-        entry = sensitivity.get(name) if isinstance(sensitivity, Mapping) else None
-        if isinstance(entry, Mapping):  # cost profile of workbench.spinweb.design.sensitivity
-            row["d²J/d(ln θ)²"] = entry.get("d2_cost_d_log2")
-            row["dJ/d(ln θ)"] = entry.get("d_cost_d_log")
-        elif entry is not None:
-            row["sensitivity"] = entry
-        rows.append(row)
-    return rows
-
-
-def _fit_panel(record) -> html.Div:
-    payload = record.payload
-    validation = payload.get("validation", {}) or {}
-    metrics = [
-        {"metric": k, "value": v}
-        for k, v in {**validation, **record.metrics}.items()
-        if not isinstance(v, Mapping | Sequence) or isinstance(v, str)
-    ]
-    curves = [overlay_figure([record], ("omega", "torque", "power"))]
-    return html.Div(
-        [
-            html.H3(f"Fitted law {payload.get('law', '?')} · {label_of(record)}"),
-            html.P(f"{record.status}: {record.message}", className="muted"),
-            html.Div(
-                [
-                    html.Div(
-                        [html.H4("Parameters"), table(_parameter_rows(payload))], className="column"
-                    ),
-                    html.Div([html.H4("Validation"), table(metrics)], className="column"),
-                ],
-                className="row",
-            ),
-            html.H4("Torque and power requirement (closed loop against the optimal solution)"),
-            *[dcc.Graph(figure=figure) for figure in curves],
-            html.P(_peaks(record), className="muted"),
-        ],
-        className="panel fit-panel",
-    )
-
-
-def _peaks(record) -> str:
-    parts = []
-    for name, frame in record.trajectories.items():
-        torque, power = column(frame, "torque"), column(frame, "power")
-        if torque is not None and power is not None and len(frame):
-            parts.append(
-                f"{name}: peak torque {torque.abs().max():.4g} N m, "
-                f"peak power {power.abs().max():.4g} W"
-            )
-    return "; ".join(parts)
-
-
 def _robust_panel(record) -> html.Div:
     payload = record.payload
     rate, interval = payload.get("success_rate"), payload.get("ci95") or [None, None]
@@ -175,15 +122,16 @@ def laws_content(run_ids):
         records = load_records(run_ids or [])
     except InputError as error:
         return html.Span(str(error), className="status-bad")
-    panels = []
+    judged = [record for record in records if record.kind in JUDGED_KINDS]
+    panels = laws_comparison(judged)
     for record in records:
-        if record.kind == "fit":
-            panels.append(_fit_panel(record))
+        if record.kind in JUDGED_KINDS:
+            panels.append(law_panel(record))
         elif record.kind == "robust":
             panels.append(_robust_panel(record))
         else:
             panels.append(html.P(f"{label_of(record)} is a {record.kind} run, not a law"))
-    return panels or html.P("Choose fit or robustness runs above.", className="muted")
+    return panels or html.P("Choose fit, design or robustness runs above.", className="muted")
 
 
 @callback(

@@ -2,7 +2,8 @@
 
 Every run is a real job (``workbench.jobs.run_job``) on a shipped case file or a small case
 dict: simulations, Hager's solve, the FE web on a coarse mesh for two seconds, a curve fit of
-the spool law to a simulated spool run, and a small Monte-Carlo robustness study.
+the spool law to a simulated spool run, a small Monte-Carlo robustness study, and a design of
+the modified MK-law to web case 1 on a cheap reference (a known MK power-law's closed loop).
 """
 
 from __future__ import annotations
@@ -71,6 +72,54 @@ def fe_record() -> RunRecord:
     return run_job("fe", data, {}, source=str(CASES / "fe-yoyo.toml"))
 
 
+#: The known MK power-law whose closed loop on web case 1 is the design's reference (as in
+#: tests/design/conftest.py): no OCP solve is needed.
+REFERENCE_LAW = {"torque_max": 3000.0, "exponent": 1.5}
+#: The case name of the stored stand-in solve that the "design to this case" action finds.
+DESIGN_DEMO = "web-design-demo"
+
+
+def nominal_reference(case_name: str):
+    """REFERENCE_LAW's closed loop on web case 1 (0 to t_f) as a design reference."""
+    from workbench.spinweb.design.families import family
+    from workbench.spinweb.design.pipeline import nominal_reference as closed_loop
+    from workbench.spinweb.design.reference import parameters_of_case
+
+    parameters = parameters_of_case(case_data("web-case1"))
+    law = family("mk-power").law_for(list(REFERENCE_LAW.values()), parameters)
+    return closed_loop(law, parameters, case_name)
+
+
+def design_record() -> RunRecord:
+    """The design job's record of the modified MK-law on web case 1 (nominal reference)."""
+    from workbench.jobs.design import execute
+
+    source = str(CASES / "web-case1.toml")
+    reference = nominal_reference("web-case1")
+    return execute(case_data("web-case1"), source, {"law": "mk-modified"}, reference=reference)[0]
+
+
+def stand_in_solve_record() -> RunRecord:
+    """Web case 1 renamed DESIGN_DEMO, stored as an optimal solve whose phases are the nominal
+    reference split at half time: what the design action reads as its reference (the phase
+    frames "coil-off" and "straight"), so that launching a design needs no OCP solve."""
+    data = case_data("web-case1")
+    data["case"]["name"] = DESIGN_DEMO
+    reference = nominal_reference(DESIGN_DEMO)
+    frame = reference.dataframe()
+    half = frame["t"] <= 0.5 * frame["t"].iloc[-1]
+    return RunRecord(
+        kind="solve",
+        case_name=DESIGN_DEMO,
+        case=data,
+        options={},
+        status="optimal",
+        message="stand-in: the nominal MK power-law closed loop, not an OCP solution",
+        metrics={"objective": float(reference.torque_squared_integral)},
+        trajectories={"coil-off": frame[half], "straight": frame[~half]},
+    )
+
+
 def filler_record(index: int) -> RunRecord:
     """A small stored run (no trajectories) that fills the store to the size the issue asks."""
     kind = ("simulate", "solve", "fe")[index % 3]
@@ -100,5 +149,7 @@ def seed_store(url: str, filler_runs: int = 1000) -> dict[str, str]:
     }
     ids["fit"] = store.save(fit_record())
     ids["robust"] = store.save(robust_record())
+    ids["design"] = store.save(design_record())
+    ids["demo-solve"] = store.save(stand_in_solve_record())
     store.close()
     return ids

@@ -29,7 +29,7 @@ READY = {
     "/run": ("#run-case:not(:empty)", "#run-options-hint:not(:empty)"),
     "/runs": ("#runs-grid .ag-row .ag-cell", "#runs-count:not(:empty)"),
     "/trajectories": ("#trajectory-table", "#trajectory-figure g.trace"),
-    "/laws": (".fit-panel .js-plotly-plot g.trace", ".robust-panel .js-plotly-plot g.trace"),
+    "/laws": ("#laws-figure g.trace", ".robust-panel .js-plotly-plot g.trace"),
     "/web": ("#web-animation g.trace", "#web-omega g.trace"),
     "/export": ("#export-table tbody tr",),
 }
