@@ -35,7 +35,7 @@ SCHEMA_EXTRAS = {"parameters": WebParameters, "ocp": OCPSection}
 
 #: Kind of case -> the run kinds that fit it (first one is the default).
 RUN_KINDS_FOR = {
-    "web-ocp": ("solve", "fit", "robust"),
+    "web-ocp": ("solve", "fit", "design", "robust"),
     "spool-ocp": ("solve", "fit", "robust"),
     "ocp": ("solve",),
     "fe": ("fe", "simulate"),
