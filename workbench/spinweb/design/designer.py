@@ -187,16 +187,34 @@ class Designer:
         )
 
     def start(self) -> tuple[dict[str, float], SimulationResult]:
-        """The family's nominal start (peak optimal torque), raised until the arms straighten."""
+        """The family's nominal start (peak optimal torque) with the least M̂ (doubled, at most
+        to M_max, then bisected three times) whose closed loop straightens the arms before the
+        residual window and keeps ω above ω_min: a start inside the ω_min bound spares IPOPT
+        a restoration phase, and the least such M̂ keeps clear of the oscillating high gains."""
         theta = np.asarray(self.family.start(self.reference), dtype=float)
         theta[0] = min(theta[0], 0.5 * self.req.torque_max)
-        window_start = self.req.final_time * (1 - self.req.residual_window)
-        for _ in range(6):
-            run = self.simulate(theta, rtol=1e-8)
-            if run.straight_time is not None and run.straight_time < window_start:
-                break
+        run, low = self.simulate(theta, rtol=1e-8), None
+        while not self.acceptable_start(run) and theta[0] < self.req.torque_max:
+            low = theta[0]
             theta[0] = min(2 * theta[0], self.req.torque_max)
+            run = self.simulate(theta, rtol=1e-8)
+        if low is not None and self.acceptable_start(run):
+            high = theta[0]
+            for _ in range(3):
+                theta[0] = 0.5 * (low + high)
+                trial = self.simulate(theta, rtol=1e-8)
+                if self.acceptable_start(trial):
+                    high, run = theta[0], trial
+                else:
+                    low = theta[0]
+            theta[0] = high
         return dict(zip(self.family.names, map(float, theta), strict=True)), run
+
+    def acceptable_start(self, run: SimulationResult) -> bool:
+        """Arms straight before the residual window, ω ≥ ω_min throughout."""
+        window_start = self.req.final_time * (1 - self.req.residual_window)
+        straight = run.straight_time is not None and run.straight_time < window_start
+        return straight and float(np.min(run.omega)) >= self.req.omega_min
 
     def simulate(self, theta, rtol: float) -> SimulationResult:
         law = self.family.build(list(theta), self.reference)

@@ -22,7 +22,7 @@ import numpy as np
 
 from workbench.errors import InputError
 from workbench.mathns import MathNamespace
-from workbench.ocp.expr import Expr, Symbol, final, fmax
+from workbench.ocp.expr import Expr, Symbol, final, fmax, sqrt
 from workbench.ocp.model import PhaseTime, Problem
 from workbench.sim.result import SimulationResult
 from workbench.spinweb import hub_coiled as hc
@@ -37,6 +37,10 @@ STATES = ("omega", "alpha", "alpha_dot")
 COIL_OFF, STRAIGHT, TAIL = "coil-off", "straight", "tail"
 #: Smallest droop 1 − ω/ω₀ in the power law: d^γ stays differentiable in γ at d = 0.
 DROOP_FLOOR = 1e-12
+#: δ [N m] of the smooth max(0, u) ≈ (u + √(u² + δ²)) / 2 of the modified MK-law: IPOPT needs
+#: a differentiable law where ω crosses ω_f; it moves M by at most δ/2 (the event simulation
+#: that confirms a design uses the exact law).
+KINK_SMOOTHING = 1.0
 #: |α̇| bound that keeps the NLP bounded (as the web OCP's alpha_dot_bound).
 ALPHA_DOT_BOUND = 10.0
 OMEGA_UPPER = 10.0
@@ -71,7 +75,8 @@ def law_torque(key: str, fixed: Mapping[str, float]) -> Expr:
         droop = fmax(1 - omega / fixed["omega_0"], DROOP_FLOOR)
         return torque_max * droop ** Symbol("exponent")
     if key == "mk-modified":
-        return fmax(0.0, torque_max * (1 - omega / Symbol("omega_f")))
+        drive = torque_max * (1 - omega / Symbol("omega_f"))
+        return 0.5 * (drive + sqrt(drive**2 + KINK_SMOOTHING**2))
     raise InputError(
         "--law", f"law {key!r} has no closed-loop OCP", "use mk, mk-power, mk-modified"
     )
@@ -86,7 +91,8 @@ def law_slope(key: str, fixed: Mapping[str, float], env: Mapping[str, Any], m) -
         gamma, omega_0 = env["exponent"], fixed["omega_0"]
         droop = m.fmax(1 - omega / omega_0, DROOP_FLOOR)
         return -torque_max * gamma / omega_0 * droop ** (gamma - 1)
-    active = 0.5 * (1 + m.sign(1 - omega / env["omega_f"]))
+    drive = torque_max * (1 - omega / env["omega_f"])
+    active = 0.5 * (1 + drive / m.sqrt(drive**2 + KINK_SMOOTHING**2))
     return -active * torque_max / env["omega_f"]
 
 
