@@ -96,7 +96,7 @@ def laws_comparison(records) -> list:
     """The laws' table, their closed loops with the optimum once and the limits, the front."""
     if not records:
         return []
-    from workbench.spinweb.design.designer import front_figure
+    from workbench.spinweb.design.front import front_figure
 
     figure = overlay_figure(records, ("omega", "torque", "power"), limits=True)
     figure.update_layout(title={"text": "Closed loops against the optimal solution (dashed)"})

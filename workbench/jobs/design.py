@@ -66,8 +66,9 @@ def execute(
     case: dict, source: str, options: dict, progress=None, reference=None
 ) -> tuple[RunRecord, dict[str, Any]]:
     """Design, confirm, optionally sweep the front and correct on the FE web; build the record."""
-    from workbench.spinweb.design.designer import design_law, trade_off_front
+    from workbench.spinweb.design.designer import design_law
     from workbench.spinweb.design.families import family
+    from workbench.spinweb.design.front import trade_off_front
     from workbench.spinweb.design.record import design_record
     from workbench.spinweb.requirements import case_requirements
 
