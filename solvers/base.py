@@ -14,10 +14,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 from solvers.algebra import Walk
+from workbench.results import SolveStatus
 
-#: Result statuses shared by all backends.
+#: Result statuses shared by all backends (``workbench.results.SolveStatus``).
 STATUSES = ("optimal", "infeasible", "not_converged", "error")
 
 
@@ -62,7 +64,7 @@ class NLPResult:
     """What a backend returns: status, objective, primal and dual values, counters, timings."""
 
     backend: str
-    status: str
+    status: SolveStatus
     message: str
     objective: float
     iterations: int
@@ -75,6 +77,21 @@ class NLPResult:
     @property
     def success(self) -> bool:
         return self.status == "optimal"
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per decision variable: its value and its bound multiplier."""
+        return pd.DataFrame({"z": self.z, "lam_z": self.lam_z})
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "backend": self.backend,
+            "status": self.status,
+            "message": self.message,
+            "objective": self.objective,
+            "iterations": self.iterations,
+            "setup_seconds": self.setup_seconds,
+            "solve_seconds": self.solve_seconds,
+        }
 
 
 class Backend(ABC):

@@ -21,6 +21,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from workbench.errors import InputError
 from workbench.jobs.registry import failed_record
+from workbench.results import TableStatus
 from workbench.store import Store, StoreError
 from workbench.store.store import QUERY_COLUMNS
 
@@ -35,7 +36,7 @@ class SweepReport:
     """What a sweep did: per point its run id and status; counts of computed and reused."""
 
     name: str
-    status: str
+    status: TableStatus
     message: str
     run_ids: dict[int, str] = field(default_factory=dict)
     statuses: dict[int, str] = field(default_factory=dict)
@@ -44,12 +45,31 @@ class SweepReport:
     wall_seconds: float = 0.0
     compute_seconds: float = 0.0
 
-    def to_dataframe(self, sweep: Sweep, store: Store | None = None) -> pd.DataFrame:
-        """One row per point: values, status, run id and (given the store) the run's metrics."""
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
+    def summary(self) -> dict:
+        return {
+            "name": self.name,
+            "status": self.status,
+            "message": self.message,
+            "computed": self.computed,
+            "reused": self.reused,
+            "wall_seconds": self.wall_seconds,
+            "compute_seconds": self.compute_seconds,
+        }
+
+    def to_dataframe(self, sweep: Sweep | None = None, store: Store | None = None) -> pd.DataFrame:
+        """One row per point: (given the sweep) its values, status, run id and (given the store)
+        the run's metrics."""
+        points = sweep.points if sweep is not None else []
+        values = {p.index: p.values for p in points}
+        indices = [p.index for p in points] if sweep is not None else sorted(self.statuses)
         rows = [
-            {"point": p.index, **p.values, "status": self.statuses.get(p.index),
-             "run_id": self.run_ids.get(p.index)}
-            for p in sweep.points
+            {"point": index, **values.get(index, {}), "status": self.statuses.get(index),
+             "run_id": self.run_ids.get(index)}
+            for index in indices
         ]  # fmt: skip
         frame = pd.DataFrame(rows)
         if store is None or not self.run_ids:

@@ -9,8 +9,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus, InputError
+from workbench.commands.exits import exit_with, exits_on_error
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption
 
 #: Metrics shown in the sweep table when present (all are in --json).
@@ -63,5 +63,4 @@ def register(app: typer.Typer) -> None:
             f"{report.status}: {report.computed} computed, {report.reused} already stored "
             f"({report.message}) in {report.wall_seconds:.1f} s; store {store.url}"
         )
-        if report.status != "ok":
-            raise typer.Exit(ExitStatus.FAILED)
+        exit_with(report.success)

@@ -9,9 +9,9 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.commands.exits import exits_on_error
+from workbench.commands.exits import exit_with, exits_on_error
 from workbench.commands.fit import fit_inputs
-from workbench.errors import ExitStatus, InputError
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
 
@@ -110,7 +110,7 @@ def design_command(
     if record.status not in ("pass", "fail"):
         typer.echo(f"error: {record.message}", err=True)
         launched.finish()
-        raise typer.Exit(ExitStatus.FAILED)
+        exit_with(record.success)
     payload = record.payload
     summary = {
         "law": payload["law"],
@@ -139,8 +139,7 @@ def design_command(
     else:
         _print(summary)
     launched.finish()
-    if record.status != "pass":
-        raise typer.Exit(ExitStatus.FAILED)
+    exit_with(record.success)
 
 
 def register(app: typer.Typer) -> None:

@@ -1,4 +1,4 @@
-"""The one place where a command's error becomes its exit status (:class:`ExitStatus`)."""
+"""The one place where a command's error or result becomes its exit status (:class:`ExitStatus`)."""
 
 from __future__ import annotations
 
@@ -15,6 +15,16 @@ EXIT_STATUS_HELP = (
     "Exit status: 0 success; 1 a result that failed (infeasible, not converged, diverged); "
     "2 bad input; 3 the store or the system failed."
 )
+
+
+def exit_status(success: bool) -> ExitStatus:
+    """OK for a result that succeeded (its ``success``), FAILED otherwise."""
+    return ExitStatus.OK if success else ExitStatus.FAILED
+
+
+def exit_with(success: bool) -> None:
+    """End the command with the exit status of its result (:func:`exit_status`)."""
+    raise typer.Exit(exit_status(success))
 
 
 def exits_on_error(command: Callable[..., Any]) -> Callable[..., Any]:

@@ -9,8 +9,8 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus, InputError
+from workbench.commands.exits import exit_with, exits_on_error
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 from .fit import print_verdicts
@@ -102,8 +102,7 @@ def fe_command(
                 typer.echo(f"{key}: {value:.6g}" if isinstance(value, float) else f"{key}: {value}")
         print_verdicts(verdicts)
     launched.finish()
-    if record.status != "pass":
-        raise typer.Exit(ExitStatus.FAILED)
+    exit_with(record.success)
 
 
 def register(app: typer.Typer) -> None:

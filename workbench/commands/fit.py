@@ -9,8 +9,8 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus, InputError
+from workbench.commands.exits import exit_with, exits_on_error
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
 
@@ -131,8 +131,7 @@ def fit_command(
     else:
         _print(summary)
     launched.finish()
-    if record.status != "pass":
-        raise typer.Exit(ExitStatus.FAILED)
+    exit_with(record.success)
 
 
 def register(app: typer.Typer) -> None:

@@ -10,8 +10,8 @@ import typer
 from rich.console import Console
 from rich.progress import Progress
 
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus, InputError
+from workbench.commands.exits import exit_with, exits_on_error
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
 
@@ -132,8 +132,7 @@ def robust_command(
                 )
         typer.echo(f"design: {payload['design']['message']}")
     launched.finish()
-    if record.status != "pass":
-        raise typer.Exit(ExitStatus.FAILED)
+    exit_with(record.success)
 
 
 def register(app: typer.Typer) -> None:

@@ -9,8 +9,8 @@ import typer
 from rich.console import Console
 from rich.progress import Progress
 
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus, InputError
+from workbench.commands.exits import exit_with, exits_on_error
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.shells.benchmarks import BENCHMARKS
 from workbench.shells.elements import ELEMENTS
@@ -105,7 +105,6 @@ def register(app: typer.Typer) -> None:
             course_figure(result).write_html(plot)
             err.print(f"figure written to {plot}")
         launched.finish()
-        if result.status != "ok":
-            raise typer.Exit(ExitStatus.FAILED)
+        exit_with(result.success)
 
     app.add_typer(shells, name="shells")

@@ -9,8 +9,8 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus, InputError
+from workbench.commands.exits import exit_with, exits_on_error
+from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 
 
@@ -73,8 +73,7 @@ def simulate_command(
         for event in summary["events"]:
             typer.echo(f"  t = {event['t']:10.4f} s  {event['kind']:13s} {event['detail']}")
     launched.finish()
-    if record.status == "diverged":
-        raise typer.Exit(ExitStatus.FAILED)
+    exit_with(record.success)
 
 
 def register(app: typer.Typer) -> None:

@@ -12,14 +12,10 @@ import typer
 from rich.console import Console
 
 from solvers import BACKENDS
-from workbench.commands.exits import exits_on_error
-from workbench.errors import ExitStatus
+from workbench.commands.exits import exit_with, exits_on_error
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.ps.figures import solution_figure
 from workbench.ps.solution import MeshIteration
-
-#: Exit status by solve status (any other status, e.g. infeasible or not_converged: FAILED).
-EXIT_STATUSES = {"optimal": ExitStatus.OK}
 
 
 @contextmanager
@@ -103,4 +99,4 @@ def register(app: typer.Typer) -> None:
                     f"{phase['segments']} segments, {phase['nodes']} nodes"
                 )
         launched.finish()
-        raise typer.Exit(EXIT_STATUSES.get(record.status, ExitStatus.FAILED))
+        exit_with(record.success)

@@ -24,7 +24,7 @@ from workbench.spinweb.case import case_data, load_case
 from workbench.spinweb.design.validation import requirements_until
 from workbench.spinweb.fe.case import FECase
 from workbench.spinweb.requirements import Verdicts, evaluate, trajectory_of_fe
-from workbench.store import RunRecord
+from workbench.store import RunRecord, to_record
 from workbench.store.keys import json_safe
 
 from . import simulate
@@ -135,10 +135,10 @@ def execute(
         )
     result = run_case(loaded, progress=show_progress)
     timings = {"fe": time.perf_counter() - start}
-    summary = dict(result.summary)
+    summary = result.summary()
     frames, deployment = deployment_frames(model, result)
     history = result.to_dataframe()
-    finished = result.status == "ok"
+    finished = result.success
     verdicts = fe_verdicts(case, loaded, history, finished)
     trajectories = {"history": history, **frames}
     objects: dict[str, Any] = {"case": loaded, "model": model, "result": result}
@@ -157,12 +157,13 @@ def execute(
         objects["comparison"] = comparison
     summary = json_safe(summary)
     margins = {k: v for k, v in verdicts.margins().items() if np.isfinite(v)}
-    record = RunRecord(
-        kind="fe",
-        case_name=loaded.name,
-        case=case,
-        options=options,
-        status=verdicts.status if finished else result.status,
+    judged = verdicts if finished else result  # an unfinished run keeps its own status
+    record = to_record(
+        judged,
+        "fe",
+        loaded.name,
+        case,
+        options,
         message=f"{result.message}; {verdicts.message}",
         metrics={**scalar_metrics(summary), **margins},
         payload={

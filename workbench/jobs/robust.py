@@ -19,7 +19,7 @@ import time
 from typing import Any
 
 from workbench.errors import InputError, input_error_from
-from workbench.store import RunRecord
+from workbench.store import RunRecord, to_record
 
 from .common import checked_options
 
@@ -150,12 +150,12 @@ def execute(
         "target": target,
         "criteria": success_limits(requirements, robust_options).to_dict(),
     }
-    record = RunRecord(
-        kind="robust",
-        case_name=reference.case_name or case.get("case", {}).get("name", ""),
-        case=case,
-        options=options,
-        status=report.status,
+    record = to_record(
+        report,
+        "robust",
+        reference.case_name or case.get("case", {}).get("name", ""),
+        case,
+        options,
         message=f"{report.message}; {advice.message}",
         metrics=metrics,
         payload=payload,

@@ -9,7 +9,8 @@ from __future__ import annotations
 from dataclasses import asdict
 from typing import Any
 
-from workbench.store import RunRecord
+from workbench.shells.course import CourseResult
+from workbench.store import RunRecord, record_builder, to_record
 from workbench.store.keys import json_safe
 
 from .common import checked_options
@@ -32,6 +33,27 @@ def defaults() -> dict[str, Any]:
         "seed": 0,
         "unstructured": False,
         "workers": 1,
+    }
+
+
+@record_builder(CourseResult)
+def course_fields(result: CourseResult) -> dict[str, Any]:
+    """Metrics: elements and rates; payload: the records' JSON fields; the records table."""
+    records = [{k: v for k, v in asdict(r).items() if k in JSON_FIELDS} for r in result.records]
+    return {
+        "metrics": {
+            "elements_assembled": float(result.elements_assembled),
+            "assembly_rate": float(result.assembly_rate),
+            "solve_rate": float(result.solve_rate),
+            "wall_seconds": float(result.wall_seconds),
+        },
+        "payload": {"records": json_safe(records)},
+        "trajectories": {"records": result.to_dataframe()},
+        "timings": {
+            "assembly": result.assembly_seconds,
+            "solve": result.solve_seconds,
+            "wall": result.wall_seconds,
+        },
     }
 
 
@@ -60,29 +82,7 @@ def execute(
         workers=settings["workers"],
         progress=advance,
     )
-    records = [{k: v for k, v in asdict(r).items() if k in JSON_FIELDS} for r in result.records]
-    record = RunRecord(
-        kind="shells",
-        case_name=NAME,
-        case=case,
-        options=options,
-        status=result.status,
-        message=result.message,
-        metrics={
-            "elements_assembled": float(result.elements_assembled),
-            "assembly_rate": float(result.assembly_rate),
-            "solve_rate": float(result.solve_rate),
-            "wall_seconds": float(result.wall_seconds),
-        },
-        payload={"records": json_safe(records)},
-        trajectories={"records": result.to_dataframe()},
-        timings={
-            "assembly": result.assembly_seconds,
-            "solve": result.solve_seconds,
-            "wall": result.wall_seconds,
-        },
-    )
-    return record, {"result": result}
+    return to_record(result, "shells", NAME, case, options), {"result": result}
 
 
 def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
@@ -91,7 +91,7 @@ def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:
 
 def course_result(record: RunRecord):
     """The :class:`~workbench.shells.course.CourseResult` of a (stored) shells record."""
-    from workbench.shells.course import CourseRecord, CourseResult
+    from workbench.shells.course import CourseRecord
 
     frame = record.trajectories["records"]
     rows = [CourseRecord(**row) for row in frame.to_dict(orient="records")] if len(frame) else []

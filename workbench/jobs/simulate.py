@@ -5,9 +5,10 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from workbench.sim.result import SimulationResult
 from workbench.spinweb.case import load_case
 from workbench.spinweb.cases import PhysicsCase, _read_tabulated
-from workbench.store import RunRecord
+from workbench.store import RunRecord, record_builder, to_record
 from workbench.store.keys import json_safe
 
 from .common import case_folder, checked_options, scalar_metrics
@@ -27,29 +28,29 @@ def load(case: dict, source: str) -> PhysicsCase:
     return load_case(case, source, case_folder(source), kinds=("physics",))
 
 
+@record_builder(SimulationResult)
+def simulation_fields(result: SimulationResult) -> dict[str, Any]:
+    """Metrics: the scalar summary figures; payload: the whole CLI summary; the histories."""
+    summary = json_safe(result.summary())
+    return {
+        "metrics": scalar_metrics(summary),
+        "payload": {"summary": summary},
+        "trajectories": {"simulation": result.to_dataframe()},
+    }
+
+
 def execute(
     case: dict, source: str, options: dict, progress=None
 ) -> tuple[RunRecord, dict[str, Any]]:
-    """Simulate; metrics are the scalar summary figures, payload the whole CLI summary."""
+    """Simulate and store the run (:func:`simulation_fields`)."""
     checked_options(options, {}, "simulate")
     physics = load(case, source)
     start = time.perf_counter()
     if progress is not None:
         progress(0.0, f"simulating with law {physics.law.name!r}")
     result = physics.run()
-    summary = json_safe(result.summary())
-    record = RunRecord(
-        kind="simulate",
-        case_name=physics.name,
-        case=case,
-        options=options,
-        status=result.status,
-        message=result.message,
-        metrics=scalar_metrics(summary),
-        payload={"summary": summary},
-        trajectories={"simulation": result.to_dataframe()},
-        timings={"simulate": time.perf_counter() - start},
-    )
+    timings = {"simulate": time.perf_counter() - start}
+    record = to_record(result, "simulate", physics.name, case, options, timings=timings)
     return record, {"result": result, "case": physics}
 
 

@@ -10,7 +10,7 @@ import time
 from typing import Any
 
 from workbench.errors import InputError
-from workbench.store import RunRecord
+from workbench.store import RunRecord, to_record
 from workbench.store.keys import json_safe
 
 from .common import checked_options, scalar_metrics
@@ -81,13 +81,12 @@ def execute(
     metrics = scalar_metrics({k: summary[k] for k in METRICS})
     metrics["hamiltonian_variation"] = float(solution.hamiltonian_variation())
     metrics.update(scalar_metrics(summary, skip=set(metrics) | {"omega_min_bound"}))
-    record = RunRecord(
-        kind="solve",
-        case_name=loaded.name,
-        case=case,
-        options=options,
-        status=solution.status,
-        message=solution.message,
+    record = to_record(
+        solution,
+        "solve",
+        loaded.name,
+        case,
+        options,
         metrics=metrics,
         payload={"summary": summary, "convergence": summary["convergence"]},
         trajectories={phase.name: phase.dataframe() for phase in solution.phases},

@@ -21,12 +21,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import pandas as pd
 
 from workbench.errors import InputError
 from workbench.ocp.expr import Expr, Symbol, final
 from workbench.ocp.model import Bound, Problem
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.solution import Solution
+from workbench.results import SolveStatus
 
 #: A slack above this counts as a violated constraint (in the constrained quantity's units).
 VIOLATION_FLOOR = 1e-6
@@ -76,10 +78,14 @@ class SoftFinal:
 class ElasticReport:
     """The elastic solve's outcome: each soft constraint with the slack it still needs."""
 
-    status: str
+    status: SolveStatus
     violations: dict[str, float] = field(default_factory=dict)
     #: Why an infeasible elastic problem matters (what the hard constraints leave no room for).
     infeasible_hint: str = "the constraints left hard admit no solution"
+
+    @property
+    def success(self) -> bool:
+        return self.status == "optimal"
 
     @property
     def violated(self) -> list[str]:
@@ -88,12 +94,28 @@ class ElasticReport:
     def message(self) -> str:
         if self.status == "infeasible":
             return f"elastic solve infeasible: {self.infeasible_hint}"
-        if self.status != "optimal":
+        if not self.success:
             return f"elastic solve did not finish ({self.status}): no constraint diagnosis"
         if not self.violated:
             return "elastic solve: every stated constraint can be met (the failure is numerical)"
         parts = [f"{name} misses by {self.violations[name]:.3g}" for name in self.violated]
         return "elastic solve: " + "; ".join(parts)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per soft constraint: the slack it still needs and whether it is violated."""
+        rows = [
+            {"constraint": name, "violation": amount, "violated": name in self.violated}
+            for name, amount in self.violations.items()
+        ]
+        return pd.DataFrame(rows, columns=["constraint", "violation", "violated"])
+
+    def summary(self) -> dict:
+        return {
+            "status": self.status,
+            "message": self.message(),
+            "violations": self.violations,
+            "violated": self.violated,
+        }
 
 
 def _check_weight(weight: float, where: str) -> None:
@@ -182,7 +204,7 @@ def elastic_solve(
     elastic = elastic_problem(problem, bounds, finals)
     options = replace(options or SolveOptions(), refine=False)
     solution = solve_on_mesh(elastic, options, check=False)
-    if solution.status != "optimal":
+    if not solution.success:
         return ElasticReport(solution.status)
     violations = {}
     for soft in bounds:

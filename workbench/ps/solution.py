@@ -10,6 +10,7 @@ import pandas as pd
 from workbench.errors import InputError
 from workbench.ocp.model import Mesh
 from workbench.ps.lgl import lgl_rule
+from workbench.results import SolveStatus
 
 #: Relative slack for times at the ends of a phase (t0 + (tf - t0) * 1 may round past tf).
 ROUNDING = 1e-12
@@ -122,7 +123,7 @@ class Solution:
     """The result of solving a problem: status, objective, trajectories, evidence."""
 
     problem: str
-    status: str
+    status: SolveStatus
     message: str
     objective: float
     iterations: int
@@ -164,6 +165,14 @@ class Solution:
                     scale = max(float(np.max(terms[finite])), 1e-300)
                     spreads.append(float(np.ptp(h[finite]) / scale))
         return max(spreads)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """Every phase's node table (:meth:`PhaseSolution.dataframe`), a ``phase`` column first."""
+        frames = [phase.dataframe().assign(phase=phase.name) for phase in self.phases]
+        if not frames:
+            return pd.DataFrame({"phase": []})
+        frame = pd.concat(frames, ignore_index=True)
+        return frame[["phase", *[c for c in frame.columns if c != "phase"]]]
 
     def convergence_table(self) -> pd.DataFrame:
         return pd.DataFrame([vars(item) for item in self.mesh_history])

@@ -19,6 +19,7 @@ import scipy.sparse.linalg as spla
 from numba import njit
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
+from workbench.results import ShellStatus
 from workbench.shells import bending
 from workbench.shells.elements import shell_element
 from workbench.shells.geometry import (
@@ -130,7 +131,7 @@ class ShellSolution:
     divided by the problem's reference, ``(M,)``.
     """
 
-    status: str
+    status: ShellStatus
     message: str
     element: str
     problem: str
@@ -141,6 +142,23 @@ class ShellSolution:
     material: object = None
     assembly_seconds: float = 0.0
     solve_seconds: float = 0.0
+
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
+    def summary(self) -> dict:
+        finite = self.normalised[np.isfinite(self.normalised)]
+        return {
+            "status": self.status,
+            "message": self.message,
+            "element": self.element,
+            "problem": self.problem,
+            "meshes": len(self.normalised),
+            "normalised_mean": float(finite.mean()) if finite.size else float("nan"),
+            "assembly_seconds": self.assembly_seconds,
+            "solve_seconds": self.solve_seconds,
+        }
 
     @property
     def membrane_force(self) -> np.ndarray:

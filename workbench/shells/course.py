@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
+from workbench.results import CourseStatus
 from workbench.shells.assembly import ShellBatch
 from workbench.shells.benchmarks import BENCHMARKS
 from workbench.shells.elements import ELEMENTS, shell_element
@@ -47,7 +48,7 @@ class CourseRecord:
 class CourseResult:
     """All records plus the work done: ``status`` "ok" unless some solve failed."""
 
-    status: str
+    status: CourseStatus
     message: str
     records: list[CourseRecord] = field(default_factory=list)
     elements_assembled: int = 0
@@ -55,8 +56,23 @@ class CourseResult:
     solve_seconds: float = 0.0
     wall_seconds: float = 0.0
 
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
     def to_dataframe(self) -> pd.DataFrame:
         return pd.DataFrame([asdict(r) for r in self.records])
+
+    def summary(self) -> dict:
+        return {
+            "status": self.status,
+            "message": self.message,
+            "records": len(self.records),
+            "elements_assembled": self.elements_assembled,
+            "assembly_rate": self.assembly_rate,
+            "solve_rate": self.solve_rate,
+            "wall_seconds": self.wall_seconds,
+        }
 
     @property
     def assembly_rate(self) -> float:
@@ -91,7 +107,7 @@ class _Work:
     elements_assembled: int = 0
     assembly_seconds: float = 0.0
     solve_seconds: float = 0.0
-    status: str = "ok"
+    status: CourseStatus = "ok"
     message: str = "all solves succeeded"
 
 
@@ -104,9 +120,9 @@ def _course_density(name, density, elements, meshes, fraction, seed, unstructure
         work.elements_assembled += len(batch.stacked.triangles)
         work.assembly_seconds += solution.assembly_seconds
         work.solve_seconds += solution.solve_seconds
-        if solution.status != "ok":
+        if not solution.success:
             work.status, work.message = solution.status, f"{name}: {solution.message}"
-        return np.where(solution.status == "ok", solution.normalised, np.nan)
+        return np.where(solution.success, solution.normalised, np.nan)
 
     problem = BENCHMARKS[name](density)
     mesh = problem.mesh

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.laws import FeedbackLaw
+from workbench.results import SimulationStatus
 
 from .hybrid import HybridModel
 from .lane_torque import Feedback
@@ -25,13 +26,27 @@ from .steppers import DormandPrince5
 class BatchResult:
     """Per-lane summary of a batch: ``.table`` (one row per run), ``.status``, ``.message``."""
 
-    status: str
+    status: SimulationStatus  # "diverged" when some lane hit a cap, else "ok"
     message: str
     table: pd.DataFrame
     steps: int
 
+    @property
+    def success(self) -> bool:
+        return self.status != "diverged"
+
     def to_dataframe(self) -> pd.DataFrame:
         return self.table
+
+    def summary(self) -> dict[str, Any]:
+        counts = self.table["status"].value_counts().to_dict()
+        return {
+            "status": self.status,
+            "message": self.message,
+            "runs": len(self.table),
+            "steps": self.steps,
+            "statuses": {str(name): int(count) for name, count in counts.items()},
+        }
 
 
 def run_batch(

@@ -7,8 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-#: Status values: "ok", "hub_reversed" (ω changed sign), "recoiled" (straight arms coiled
-#: again, or spools reeled in), "diverged" (blow-up, step/wall-time cap; time reached in message).
+from workbench.results import SimulationStatus
+
+#: Status values (``workbench.results.SimulationStatus``): "ok", "hub_reversed" (ω changed
+#: sign), "recoiled" (straight arms coiled again, or spools reeled in), "diverged" (blow-up,
+#: step/wall-time cap; time reached in message).
 STATUSES = ("ok", "hub_reversed", "recoiled", "diverged")
 
 
@@ -29,7 +32,7 @@ class SimulationEvent:
 class SimulationResult:
     """Time histories of one run; arrays share the time axis ``t`` (switch times appear twice)."""
 
-    status: str
+    status: SimulationStatus
     message: str
     model: str
     law: str
@@ -45,6 +48,11 @@ class SimulationResult:
     regime: np.ndarray
     events: list[SimulationEvent] = field(default_factory=list)
     law_parameters: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        """The run finished (did not diverge); a recoil or hub reversal is for requirements."""
+        return self.status != "diverged"
 
     @property
     def power(self) -> np.ndarray:

@@ -8,5 +8,6 @@ blow-up or a tripped cap.  Shared by :mod:`workbench.sim.simulate` and
 
 from __future__ import annotations
 
+#: The values of ``workbench.results.SimulationStatus``, in rank order.
 STATUSES = ("ok", "recoiled", "hub_reversed", "diverged")
 STATUS_RANK = {status: rank for rank, status in enumerate(STATUSES)}

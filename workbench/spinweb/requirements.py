@@ -18,13 +18,14 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.errors import InputError
+from workbench.results import Verdict
 
 from .parameters import WebParameters, web_parameters_from_table
 
@@ -32,7 +33,6 @@ from .parameters import WebParameters, web_parameters_from_table
 #: solutions (mesh tolerance 1e-6) and of the simulations.
 RESOLUTION = 1e-6
 
-Verdict = Literal["pass", "fail"]
 
 #: Every requirement :func:`evaluate` can judge, in report order (the last two are optional).
 REQUIREMENT_NAMES = (
@@ -233,6 +233,10 @@ class Verdicts:
     @property
     def status(self) -> Verdict:
         return "pass" if self.passed else "fail"
+
+    @property
+    def success(self) -> bool:
+        return self.passed
 
     @property
     def failing(self) -> list[RequirementVerdict]:

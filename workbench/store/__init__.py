@@ -1,7 +1,7 @@
 """Durable results: runs, cases, metrics and trajectories (SQLAlchemy)."""
 
 from .keys import run_key, software_version
-from .record import RUN_KINDS, RunRecord
+from .record import RUN_KINDS, RunRecord, record_builder, to_record
 from .store import UNFINISHED, Store, StoreError, open_store
 
 __all__ = [
@@ -11,6 +11,8 @@ __all__ = [
     "Store",
     "StoreError",
     "open_store",
+    "record_builder",
     "run_key",
     "software_version",
+    "to_record",
 ]

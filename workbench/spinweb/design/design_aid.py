@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.laws import FeedbackLaw
+from workbench.results import AdviceStatus
 
 from .reference import ReferenceTrajectory
 from .robustness import TARGET_PROBABILITY, RobustnessReport
@@ -30,7 +31,7 @@ from .validation import validate
 class DesignAdvice:
     """The recommendation and the per-scale table behind it."""
 
-    status: str
+    status: AdviceStatus
     message: str
     torque_max_fit: float
     torque_max_recommended: float | None
@@ -38,6 +39,10 @@ class DesignAdvice:
     safety_margin: float
     target: float
     table: pd.DataFrame
+
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
 
     def to_dataframe(self) -> pd.DataFrame:
         return self.table

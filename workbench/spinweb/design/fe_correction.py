@@ -76,6 +76,15 @@ class FECorrection:
         return self.final_verdicts.passed
 
     @property
+    def status(self) -> str:
+        """The last FE run's verdict, "pass" or "fail"."""
+        return self.final_verdicts.status
+
+    @property
+    def success(self) -> bool:
+        return self.passed
+
+    @property
     def message(self) -> str:
         count = len(self.runs)
         head = "passes" if self.passed else "fails"

@@ -16,11 +16,14 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import pandas as pd
+
 from workbench.errors import InputError
 from workbench.laws import innermost
+from workbench.results import FitOutcomeStatus
 from workbench.spinweb.laws import SpoolHedgepethLaw
 from workbench.spinweb.requirements import Requirements
-from workbench.store import RunRecord
+from workbench.store import RunRecord, to_record
 
 from .closed_loop import ClosedLoopOptions, fit_closed_loop
 from .curve_fit import fit_curve
@@ -51,7 +54,7 @@ def reference_from_case(
         web_case = load_case(case, source)
         options = SolveOptions(**{**web_case.solver.options(), "verbose": False})
         solution = web_case.solve(options)
-        if solution.status != "optimal":
+        if not solution.success:
             raise InputError(
                 source, f"the OCP was not solved ({solution.status}: {solution.message})"
             )
@@ -98,18 +101,26 @@ class FitOutcome:
         return family(self.final.law).build(list(self.final.parameters.values()), self.reference)
 
     @property
-    def status(self) -> str:
+    def status(self) -> FitOutcomeStatus:
         """The validation verdict ("pass"/"fail"); "failed" when no finite parameters came out."""
         values = self.final.parameters.values()
-        if self.final.status == "failed" or not all(math.isfinite(v) for v in values):
+        if not self.final.success or not all(math.isfinite(v) for v in values):
             return "failed"
         return self.validation.status
+
+    @property
+    def success(self) -> bool:
+        return self.status == "pass"
 
     @property
     def message(self) -> str:
         return f"{self.final.message}; validation {self.validation.status}: " + (
             self.validation.message
         )
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The final fit's parameter table (:meth:`FitResult.to_dataframe`)."""
+        return self.final.to_dataframe()
 
     def summary(self) -> dict[str, Any]:
         """What ``workbench fit --json`` prints."""
@@ -201,13 +212,12 @@ def fit_record(
         verdicts=summary["verdicts"],
         requirements=outcome.validation.verdicts.requirements.to_dict(),
     )
-    return RunRecord(
-        kind="fit",
-        case_name=outcome.reference.case_name,
-        case=dict(case),
-        options=dict(options),
-        status=outcome.status,
-        message=outcome.message,
+    return to_record(
+        outcome,
+        "fit",
+        outcome.reference.case_name,
+        dict(case),
+        dict(options),
         metrics=metrics,
         payload=payload,
         trajectories={

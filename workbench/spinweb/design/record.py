@@ -68,7 +68,7 @@ def design_record(
     if robust is not None:
         payload["robust"] = robust.summary()
         trajectories["robust_steps"] = robust.to_dataframe()
-        status = "pass" if robust.status == "pass" and status == "pass" else "fail"
+        status = "pass" if robust.success and verdicts.passed else "fail"
         payload["verdict"] = status
         message += f"; robust: {robust.message}"
     if fe is not None:

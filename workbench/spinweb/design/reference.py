@@ -138,7 +138,7 @@ def from_record(record: Any) -> ReferenceTrajectory:
         raise InputError(
             f"run {record.run_id}", f"is a {record.kind!r} run", "give the id of a solve run"
         )
-    if record.status != "optimal":
+    if not record.success:
         raise InputError(
             f"run {record.run_id}",
             f"status {record.status!r}: {record.message}",

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from workbench.results import FitStatus
+
 from .sensitivity import cost_profile
 
 
@@ -20,7 +22,7 @@ class FitResult:
     profile at ±1 % (see :mod:`workbench.spinweb.design.sensitivity`).
     """
 
-    status: str
+    status: FitStatus
     message: str
     law: str
     mode: str
@@ -34,8 +36,28 @@ class FitResult:
     sensitivity: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
+    @property
     def fit_error(self) -> float:
         return self.cost**0.5
+
+    def summary(self) -> dict:
+        return {
+            "status": self.status,
+            "message": self.message,
+            "law": self.law,
+            "mode": self.mode,
+            "parameters": self.parameters,
+            "fixed": self.fixed,
+            "units": self.units,
+            "cost": self.cost,
+            "start_cost": self.start_cost,
+            "fit_error": self.fit_error,
+            "evaluations": self.evaluations,
+            "sensitivity": self.sensitivity,
+        }
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per free parameter: value, unit, start value and its cost profile."""

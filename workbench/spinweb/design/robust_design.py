@@ -88,6 +88,10 @@ class RobustDesign:
         return "pass" if self.passing() else "fail"
 
     @property
+    def success(self) -> bool:
+        return self.status == "pass"
+
+    @property
     def message(self) -> str:
         step = self.chosen
         rate, low = step.report.success_rate, step.lower_bound

@@ -35,6 +35,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.errors import InputError
 from workbench.laws import FeedbackLaw
+from workbench.results import Verdict
 from workbench.sim.batch import stack_constants
 from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 from workbench.spinweb.parameters import WebParameters
@@ -77,7 +78,7 @@ class RobustnessOptions(BaseModel):
 class RobustnessReport:
     """Success rate with its 95 % CI, hub-reversal rate, margin curves and the per-run table."""
 
-    status: str
+    status: Verdict
     message: str
     law: str
     parameters: dict[str, float]
@@ -87,6 +88,10 @@ class RobustnessReport:
     reversal_ci95: tuple[float, float]
     margins: dict[str, list[dict[str, float]]]
     table: pd.DataFrame = field(repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status == "pass"
 
     def to_dataframe(self) -> pd.DataFrame:
         return self.table

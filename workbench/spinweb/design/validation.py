@@ -55,11 +55,23 @@ class ValidationReport:
     verdicts: Verdicts
 
     @property
+    def success(self) -> bool:
+        return self.status == "pass"
+
+    @property
     def hub_reversed(self) -> bool:
         return bool(self.metrics["hub_reversal"])
 
     def to_dataframe(self) -> pd.DataFrame:
         return pd.DataFrame([self.metrics])
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "message": self.message,
+            "metrics": self.metrics,
+            "verdicts": self.verdicts.summary(),
+        }
 
 
 def requirements_until(case: Mapping[str, Any], end: float) -> Requirements:

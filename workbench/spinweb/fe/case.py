@@ -64,7 +64,7 @@ class FECase:
 
     def summary(self, result: FEResult) -> dict[str, Any]:
         """The figures of an FE run (``workbench fe --json``)."""
-        return dict(result.summary)
+        return result.summary()
 
     def folded_web(self) -> FoldedWeb:
         p, fe = self.physics.parameters, self.fe

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
@@ -16,15 +17,28 @@ from workbench.spinweb.fe.simulate import FEResult
 class Comparison:
     """ω(t) and tip radius of both models on the analytical time axis, and their differences."""
 
-    status: str
+    status: Literal["ok"]
     message: str
     frame: pd.DataFrame  # t, omega_analytical, omega_fe, tip_radius_analytical, tip_radius_fe
     arm_deployment_time: float | None
     max_omega_difference: float  # largest |Δω|/ω₀ over the arm deployment (or the whole run)
     max_tip_radius_difference: float  # largest |Δρ_tip| over the same span [m]
 
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
     def to_dataframe(self) -> pd.DataFrame:
         return self.frame.copy()
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "message": self.message,
+            "arm_deployment_time": self.arm_deployment_time,
+            "max_omega_difference": self.max_omega_difference,
+            "max_tip_radius_difference": self.max_tip_radius_difference,
+        }
 
 
 def analytical_tip_radius(frame: pd.DataFrame, hub_radius: float) -> np.ndarray:

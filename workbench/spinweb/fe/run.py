@@ -35,7 +35,7 @@ def summarise(result: FEResult) -> dict:
 
 
 def run_case(case: FECase, t_end: float | None = None, progress: bool = False) -> FEResult:
-    """Simulate an FE case; the result's ``summary`` holds :func:`summarise` (and law notes)."""
+    """Simulate an FE case; the result's ``figures`` are :func:`summarise` (and law notes)."""
     model = case.model()
     dt = time_step(model)
     law = compile_law(case.physics.law, dt)
@@ -48,10 +48,10 @@ def run_case(case: FECase, t_end: float | None = None, progress: bool = False) -
         dt=dt,
         progress=progress,
     )
-    result.summary = summarise(result)
+    result.figures = summarise(result)
     if law.note:
         result.message += f" ({law.note})"
-        result.summary["message"] = result.message
+        result.figures["message"] = result.message
     if model.damping_beta > 0:
-        result.summary["damping_beta"] = model.damping_beta
+        result.figures["damping_beta"] = model.damping_beta
     return result

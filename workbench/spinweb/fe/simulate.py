@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 from rich.progress import Progress
 
+from workbench.results import FEStatus
 from workbench.spinweb.fe.kernel import (
     HISTORY_COLUMNS,
     STATUS_DIVERGED,
@@ -26,9 +27,10 @@ from workbench.spinweb.fe.torque_codes import CompiledLaw
 
 @dataclass
 class FEResult:
-    """Outcome of one FE run: ``status`` is "ok" or "diverged", with a readable ``message``."""
+    """Outcome of one FE run: ``status`` is "ok" or "diverged", with a readable ``message``;
+    ``figures`` are the summary figures (:func:`workbench.spinweb.fe.run.summarise`)."""
 
-    status: str
+    status: FEStatus
     message: str
     steps: int
     dt: float
@@ -40,7 +42,15 @@ class FEResult:
     final_positions: np.ndarray
     final_velocities: np.ndarray
     final_kind: np.ndarray
-    summary: dict = field(default_factory=dict)
+    figures: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
+    def summary(self) -> dict:
+        """The summary figures (what ``workbench fe --json`` prints)."""
+        return dict(self.figures)
 
     def to_dataframe(self) -> pd.DataFrame:
         """The decimated histories, one row per recorded step."""
