@@ -1,11 +1,15 @@
 """The main job (``workbench demo``, ``make demo``): from web case 1 to the control-law table.
 
 1. Solve web case 1 (``problems/cases/web-case1.toml``: two-phase LGL, hp refinement).
-2. Fit the three MK-type laws (MK-law 4.1, MK power-law 4.2, modified MK-law 4.3) to that
-   optimum, closed loop by default, and validate each on the analytical model (the fit job).
-3. Run each fitted law on the finite-element web at its default mesh (``fe-arms.toml``).
-4. Everything goes into the store (``workbench.db`` by default); the parameter table of the fits
-   is written to ``out/control_laws.csv`` and the FE validation to ``out/fe_validation.csv``.
+2. Design the three MK-type laws (MK-law 4.1, MK power-law 4.2, modified MK-law 4.3) to the
+   case's requirements on the analytical model (the design job: least ∫M² dt by default,
+   confirmed by an event simulation); a family that cannot meet them is stored as failing, with
+   its binding requirements.
+3. Run each designed law on the finite-element web at its default mesh (``fe-arms.toml``),
+   judged by the same requirements up to the FE run's end (the fe job).
+4. Everything goes into the store (``workbench.db`` by default); the parameter table of the laws,
+   with their verdicts and margins, is written to ``out/control_laws.csv`` and the FE validation
+   to ``out/fe_validation.csv``.
 
 Every step is a stored run with a key, so running the job again reuses what is stored (``force``
 recomputes).
@@ -37,35 +41,40 @@ class MainJobResult:
     """The runs of one main job and the files it wrote."""
 
     solve: RunRecord
-    fits: list[RunRecord]
+    laws: list[RunRecord]
     fe_runs: list[RunRecord] = field(default_factory=list)
     reused: int = 0
     files: list[Path] = field(default_factory=list)
 
+    @property
+    def judged(self) -> list[RunRecord]:
+        """The designs that produced a law (pass or fail), the ones the FE web runs."""
+        return [law for law in self.laws if law.status in ("pass", "fail")]
 
-def fitted_law_table(fit: RunRecord) -> dict:
-    """The ``[law]`` table of a fitted law (fixed and fitted parameters), for other cases."""
+
+def law_table(run: RunRecord) -> dict:
+    """The ``[law]`` table of a designed or fitted law (fixed and free parameters)."""
     from workbench.spinweb.design.families import family
 
-    payload = fit.payload
+    payload = run.payload
     law_name = family(payload["law"]).law_name
     return {"name": law_name, **payload.get("fixed", {}), **payload["parameters"]}
 
 
-def fe_case_with_law(fit: RunRecord) -> dict:
-    """``fe-arms.toml`` with its law replaced by the fitted one."""
+def fe_case_with_law(run: RunRecord) -> dict:
+    """``fe-arms.toml`` with its law replaced by the designed (or fitted) one."""
     from workbench.tomlfile import read_toml
 
     data = read_toml(FE_CASE)
-    data["law"] = fitted_law_table(fit)
-    data["case"] = {**data.get("case", {}), "name": f"fe-arms/{fit.payload['law']}"}
+    data["law"] = law_table(run)
+    data["case"] = {**data.get("case", {}), "name": f"fe-arms/{run.payload['law']}"}
     return data
 
 
 def run_main_job(
     db: str | None = None,
     out_dir: Path = Path("out"),
-    mode: str = "closed-loop",
+    objective: str = "effort",
     fe: bool = True,
     force: bool = False,
     tell: Callable[[str], None] = lambda text: None,
@@ -88,30 +97,30 @@ def run_main_job(
     solve = step(f"solving {SOLVE_CASE.name} (LGL, hp refinement)", "solve", SOLVE_CASE, {})
     if solve.status != "optimal":
         raise InputError("web-case1", f"the optimum was not found ({solve.message})")
-    fits = [
+    laws = [
         step(
-            f"fitting the {law} law ({mode})",
-            "fit",
+            f"designing the {law} law to the requirements ({objective})",
+            "design",
             SOLVE_CASE,
-            {"law": law, "mode": mode, "solve_run_id": solve.run_id, "db": db},
+            {"law": law, "objective": objective, "solve_run_id": solve.run_id, "db": db},
         )
         for law in LAWS
     ]
-    result = MainJobResult(solve, fits)
+    result = MainJobResult(solve, laws)
     if fe:
         result.fe_runs = [
             step(
-                f"running the {fit.payload['law']} law on the FE web ({FE_CASE.name})",
+                f"running the {law.payload['law']} law on the FE web ({FE_CASE.name})",
                 "fe",
-                fe_case_with_law(fit),
+                fe_case_with_law(law),
                 {},
                 source=str(FE_CASE),
             )
-            for fit in fits
+            for law in result.judged
         ]
     result.reused = reused
     out_dir.mkdir(parents=True, exist_ok=True)
-    laws_file = write_table(table_from_records(fits), out_dir / "control_laws.csv", "csv")
+    laws_file = write_table(table_from_records(laws), out_dir / "control_laws.csv", "csv")
     result.files.append(laws_file)
     if result.fe_runs:
         fe_file = out_dir / "fe_validation.csv"
@@ -127,13 +136,13 @@ def failing_requirements(record: RunRecord) -> str:
 
 
 def fe_table(result: MainJobResult) -> pd.DataFrame:
-    """One row per fitted law: its FE run's status, verdict (failing requirements) and figures,
-    and the run ids."""
+    """One row per designed law: its FE run's status, verdict (failing requirements) and
+    figures, and the run ids."""
     rows = []
-    for fit, run in zip(result.fits, result.fe_runs, strict=True):
-        row = {"law": fit.payload["law"], "status": run.status}
+    for law, run in zip(result.judged, result.fe_runs, strict=True):
+        row = {"law": law.payload["law"], "status": run.status}
         row.update(verdict=run.payload.get("verdict", ""), failing=failing_requirements(run))
         row.update({name: run.metrics.get(name, float("nan")) for name in FE_METRICS})
-        row.update({"fe_run_id": run.run_id, "fit_run_id": fit.run_id})
+        row.update({"fe_run_id": run.run_id, "law_run_id": law.run_id})
         rows.append(row)
     return pd.DataFrame(rows)
