@@ -23,7 +23,7 @@ from pyomo.core.expr.numvalue import is_potentially_variable
 
 from solvers.algebra import ModelFunction
 from solvers.base import NLP
-from workbench.mathns import MathNamespace
+from workbench.mathns import MathNamespace, namespace
 
 
 def _numeric(*args: Any) -> bool:
@@ -65,26 +65,7 @@ def _atan2(y: Any, x: Any) -> Any:
 @cache
 def pyomo_namespace() -> MathNamespace:
     """The namespace that builds Pyomo expressions (numbers stay numbers)."""
-    return MathNamespace(
-        name="pyomo",
-        sin=pyo.sin,
-        cos=pyo.cos,
-        tan=pyo.tan,
-        asin=pyo.asin,
-        acos=pyo.acos,
-        atan=pyo.atan,
-        atan2=_atan2,
-        sinh=pyo.sinh,
-        cosh=pyo.cosh,
-        tanh=pyo.tanh,
-        exp=pyo.exp,
-        log=pyo.log,
-        sqrt=pyo.sqrt,
-        abs=abs,
-        fmax=_fmax,
-        fmin=_fmin,
-        sign=_sign,
-    )
+    return namespace("pyomo", pyo, atan2=_atan2, abs=abs, fmax=_fmax, fmin=_fmin, sign=_sign)
 
 
 def _bound(value: float) -> float | None:

@@ -11,34 +11,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cache
+from types import ModuleType
 from typing import Any
 
 import numpy as np
 
 Fn = Callable[..., Any]
-
-#: Names of the unary and binary functions every namespace provides.
-FUNCTION_NAMES = (
-    "sin",
-    "cos",
-    "tan",
-    "asin",
-    "acos",
-    "atan",
-    "atan2",
-    "sinh",
-    "cosh",
-    "tanh",
-    "exp",
-    "log",
-    "sqrt",
-    "abs",
-    "fmax",
-    "fmin",
-    "sign",
-)
 
 
 @dataclass(frozen=True)
@@ -72,25 +52,35 @@ class MathNamespace:
         return getattr(self, name)
 
 
-NUMPY = MathNamespace(
-    name="numpy",
-    sin=np.sin,
-    cos=np.cos,
-    tan=np.tan,
-    asin=np.arcsin,
-    acos=np.arccos,
-    atan=np.arctan,
-    atan2=np.arctan2,
-    sinh=np.sinh,
-    cosh=np.cosh,
-    tanh=np.tanh,
-    exp=np.exp,
-    log=np.log,
-    sqrt=np.sqrt,
-    abs=np.abs,
-    fmax=np.maximum,
-    fmin=np.minimum,
-    sign=np.sign,
+#: Names of the unary and binary functions every namespace provides.
+FUNCTION_NAMES = tuple(f.name for f in fields(MathNamespace) if f.name not in ("name", "pi"))
+
+
+def namespace(name: str, module: ModuleType, **spelled: str | Fn) -> MathNamespace:
+    """The namespace whose functions are ``module``'s attributes of the same name.
+
+    ``spelled`` names the exceptions: a function the module spells otherwise (a string, the
+    attribute's name) or provides not at all (a callable).
+    """
+    unknown = sorted(set(spelled) - set(FUNCTION_NAMES))
+    if unknown:
+        raise KeyError(unknown[0])
+    chosen = {fn: spelled.get(fn, fn) for fn in FUNCTION_NAMES}
+    return MathNamespace(
+        name=name,
+        **{fn: getattr(module, f) if isinstance(f, str) else f for fn, f in chosen.items()},
+    )
+
+
+NUMPY = namespace(
+    "numpy",
+    np,
+    asin="arcsin",
+    acos="arccos",
+    atan="arctan",
+    atan2="arctan2",
+    fmax="maximum",
+    fmin="minimum",
 )
 
 
@@ -99,23 +89,4 @@ def casadi_namespace() -> MathNamespace:
     """The namespace that builds CasADi SX/MX expressions (imported lazily)."""
     import casadi as ca
 
-    return MathNamespace(
-        name="casadi",
-        sin=ca.sin,
-        cos=ca.cos,
-        tan=ca.tan,
-        asin=ca.asin,
-        acos=ca.acos,
-        atan=ca.atan,
-        atan2=ca.atan2,
-        sinh=ca.sinh,
-        cosh=ca.cosh,
-        tanh=ca.tanh,
-        exp=ca.exp,
-        log=ca.log,
-        sqrt=ca.sqrt,
-        abs=ca.fabs,
-        fmax=ca.fmax,
-        fmin=ca.fmin,
-        sign=ca.sign,
-    )
+    return namespace("casadi", ca, abs="fabs")

@@ -5,30 +5,11 @@ from __future__ import annotations
 
 import math
 
-from workbench.mathns import MathNamespace
+from workbench.mathns import namespace
 
 
 def _sign(value: float) -> float:
     return float(value > 0) - float(value < 0)
 
 
-SCALAR = MathNamespace(
-    name="math",
-    sin=math.sin,
-    cos=math.cos,
-    tan=math.tan,
-    asin=math.asin,
-    acos=math.acos,
-    atan=math.atan,
-    atan2=math.atan2,
-    sinh=math.sinh,
-    cosh=math.cosh,
-    tanh=math.tanh,
-    exp=math.exp,
-    log=math.log,
-    sqrt=math.sqrt,
-    abs=abs,
-    fmax=max,
-    fmin=min,
-    sign=_sign,
-)
+SCALAR = namespace("math", math, abs=abs, fmax=max, fmin=min, sign=_sign)
