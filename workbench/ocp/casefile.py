@@ -314,23 +314,22 @@ class _Builder:
 
 
 @dataclass
-class BenchmarkCase:
-    """A loaded generic OCP case file (``[case] kind = "ocp"``): the problem and its spec."""
+class OCPCase:
+    """A loaded optimal-control case: its problem, solved directly with hp refinement.
+
+    The case kinds derive from it; a kind with more to do (continuation, diagnosis, figures of
+    its own) overrides :meth:`solve` or :meth:`summary`.
+    """
 
     problem: Problem
-    spec: CaseSpec
 
-    kind: ClassVar[str] = "ocp"
-    #: Generic cases carry no units.
+    kind: ClassVar[str]
+    #: SI units of the states and controls, for axis titles (None: the case carries none).
     units: ClassVar[dict[str, str] | None] = None
 
     @property
     def name(self) -> str:
         return self.problem.name
-
-    @property
-    def solver(self) -> SolverSpec:
-        return self.spec.solver
 
     def solve(
         self,
@@ -344,6 +343,19 @@ class BenchmarkCase:
     def summary(self, solution: Solution) -> dict[str, Any]:
         """No figures beyond the generic solution summary."""
         return {}
+
+
+@dataclass
+class BenchmarkCase(OCPCase):
+    """A loaded generic OCP case file (``[case] kind = "ocp"``): the problem and its spec."""
+
+    spec: CaseSpec
+
+    kind: ClassVar[str] = "ocp"
+
+    @property
+    def solver(self) -> SolverSpec:
+        return self.spec.solver
 
 
 def benchmark_case(data: dict[str, Any], source: str = "case") -> BenchmarkCase:

@@ -51,6 +51,15 @@ def endpoint_key(which: str, phase: str, name: str) -> str:
     return f"{which}:{phase}:{name}"
 
 
+def _operator(op: str, reverse: bool = False) -> Callable[[Expr, Any], Expr]:
+    """The method behind the Python operator of ``op`` (``reverse``: the reflected one)."""
+
+    def method(self: Expr, other: Any) -> Expr:
+        return self._binary(op, other, reverse)
+
+    return method
+
+
 class Expr:
     """Base class of expression nodes; supports + − * / ** and unary minus."""
 
@@ -73,35 +82,16 @@ class Expr:
         other = as_expr(other)
         return Binary(op, other, self) if reverse else Binary(op, self, other)
 
-    def __add__(self, other):
-        return self._binary("+", other)
-
-    def __radd__(self, other):
-        return self._binary("+", other, reverse=True)
-
-    def __sub__(self, other):
-        return self._binary("-", other)
-
-    def __rsub__(self, other):
-        return self._binary("-", other, reverse=True)
-
-    def __mul__(self, other):
-        return self._binary("*", other)
-
-    def __rmul__(self, other):
-        return self._binary("*", other, reverse=True)
-
-    def __truediv__(self, other):
-        return self._binary("/", other)
-
-    def __rtruediv__(self, other):
-        return self._binary("/", other, reverse=True)
-
-    def __pow__(self, other):
-        return self._binary("**", other)
-
-    def __rpow__(self, other):
-        return self._binary("**", other, reverse=True)
+    __add__ = _operator("+")
+    __radd__ = _operator("+", reverse=True)
+    __sub__ = _operator("-")
+    __rsub__ = _operator("-", reverse=True)
+    __mul__ = _operator("*")
+    __rmul__ = _operator("*", reverse=True)
+    __truediv__ = _operator("/")
+    __rtruediv__ = _operator("/", reverse=True)
+    __pow__ = _operator("**")
+    __rpow__ = _operator("**", reverse=True)
 
     def __neg__(self):
         return Negate(self)

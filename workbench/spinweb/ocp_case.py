@@ -26,8 +26,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from workbench.errors import InputError
-from workbench.ocp.casefile import SolverSpec
-from workbench.ocp.model import Problem
+from workbench.ocp.casefile import OCPCase, SolverSpec
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solution import MeshIteration, Solution
 
@@ -42,10 +41,9 @@ SECTIONS = ("case", "model", "parameters", "ocp", "solver", "requirements")
 
 
 @dataclass
-class WebOCPCase:
+class WebOCPCase(OCPCase):
     """A loaded web OCP case: the problem (first guess applied) and what describes it."""
 
-    problem: Problem
     parameters: WebParameters
     ocp: OCPSection
     solver: SolverSpec
@@ -59,10 +57,6 @@ class WebOCPCase:
         "alpha_dot": "rad/s",
         "torque": "N m",
     }
-
-    @property
-    def name(self) -> str:
-        return self.problem.name
 
     def solve(
         self,

@@ -14,7 +14,7 @@ arms are out.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -23,12 +23,10 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.laws import make_law
 from workbench.mathns import MathNamespace
-from workbench.ocp.casefile import SolverSpec
+from workbench.ocp.casefile import OCPCase, SolverSpec
 from workbench.ocp.expr import Symbol
 from workbench.ocp.model import Problem
-from workbench.ps.mesh_solve import SolveOptions
-from workbench.ps.solution import MeshIteration, Solution
-from workbench.ps.solve import solve
+from workbench.ps.solution import Solution
 from workbench.sim.options import SimulationOptions
 from workbench.sim.result import SimulationResult
 from workbench.sim.simulate import simulate
@@ -121,10 +119,10 @@ def apply_spool_guess(problem: Problem, simulation: SimulationResult) -> None:
 
 
 @dataclass
-class SpoolOCPCase:
-    """A loaded spool OCP case (``[model] kind = "spool-coiled"``), first guess applied."""
+class SpoolOCPCase(OCPCase):
+    """A loaded spool OCP case (``[model] kind = "spool-coiled"``), first guess applied; solved
+    directly with refinement (no continuation or diagnosis for spools yet)."""
 
-    problem: Problem
     parameters: WebParameters
     ocp: SpoolOCPSection
     solver: SolverSpec
@@ -140,19 +138,6 @@ class SpoolOCPCase:
         "torque": "N m",
         "tension": "N",
     }
-
-    @property
-    def name(self) -> str:
-        return self.problem.name
-
-    def solve(
-        self,
-        options: SolveOptions,
-        progress: Callable[[MeshIteration], None] | None = None,
-        previous: Solution | None = None,
-    ) -> Solution:
-        """A direct solve with refinement (no continuation or diagnosis for spools yet)."""
-        return solve(self.problem, options, previous=previous, progress=progress)
 
     def summary(self, solution: Solution) -> dict[str, Any]:
         """Torque and tension peaks and the lowest ω of the dense interpolation."""
