@@ -108,6 +108,36 @@ class Requirements:
             power_max=inner(self.power_max),
         )
 
+    def moved_past(self, verdicts: Verdicts, factor: float = 2.0) -> Requirements:
+        """These limits moved inwards by ``factor`` × the miss of each requirement that
+        ``verdicts`` fails (a design confirmed by simulation that missed by the collocation
+        error aims that much further inside next time); a tolerance keeps at least a tenth of
+        itself."""
+        changes: dict[str, float] = {}
+        for item in verdicts.failing:
+            field_name = LIMIT_FIELDS.get(item.name)
+            if field_name is None or not np.isfinite(item.margin):
+                continue
+            value, step = getattr(self, field_name), factor * abs(item.margin)
+            if item.name == "omega_min":
+                changes[field_name] = value + step
+            else:
+                changes[field_name] = max(value - step, 0.1 * value)
+        return dataclasses.replace(self, **changes)
+
+
+#: The limit each requirement's margin is measured against (the ones a design can move).
+LIMIT_FIELDS = {
+    "omega_min": "omega_min",
+    "final_omega": "final_omega_tolerance",
+    "final_angle": "final_angle_tolerance",
+    "final_angle_rate": "final_angle_rate_tolerance",
+    "residual_oscillation": "residual_amplitude",
+    "torque_max": "torque_max",
+    "torque_rate": "torque_rate_max",
+    "power": "power_max",
+}
+
 
 def resolve(section: RequirementsSection | None, parameters: WebParameters) -> Requirements:
     """Fill the table's blanks from the case: ω_min, ω_f, M_max (torque_bound), t_f."""

@@ -3,9 +3,11 @@
 :func:`design_law` chooses the free parameters of an MK-type family (Eqs. 4.1–4.3) that minimise
 ∫M² dt (``effort``) or ∫(M − M*(t))² dt (``closeness`` to the optimal torque history), both
 divided by the optimum's J* = ∫M*² dt, subject to every requirement on the closed loop
-(:mod:`.law_ocp`).  The LGL solution is then re-simulated by the event simulator at rtol 1e-10
-and judged against the untightened requirements; a design that misses by the collocation error
-is redesigned with the requirements tightened tenfold more (``backoff``).
+(:mod:`.law_ocp`), every limit tightened by ``backoff``.  The LGL solution is then re-simulated
+by the event simulator at rtol 1e-10 and judged against the case's own requirements; a design
+that misses one by the collocation error is redesigned with that limit moved inwards by twice
+the miss (:meth:`~workbench.spinweb.requirements.Requirements.moved_past`), up to ``rounds``
+designs.
 
 When no parameters of the family meet the requirements, the elastic problem (every
 requirement's slack free, Σ s_r / scale_r minimised) says which requirements bind and by how
@@ -43,6 +45,8 @@ from .law_ocp import ClosedLoopOCP
 from .reference import ReferenceTrajectory
 
 Progress = Callable[[float, str], None] | None
+#: IPOPT iterations per solve: a closed-loop OCP converges in tens; thousands mean it is lost.
+MAX_NLP_ITERATIONS = 500
 Objective = Literal["effort", "closeness"]
 
 
@@ -52,8 +56,8 @@ class DesignOptions(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     objective: Objective = "effort"
-    backoff: float = Field(1e-3, gt=0, lt=0.5, description="first tightening of the limits")
-    rounds: int = Field(3, ge=1, le=6, description="tightenings tried (tenfold each)")
+    backoff: float = Field(1e-3, gt=0, lt=0.5, description="tightening of every limit")
+    rounds: int = Field(4, ge=1, le=8, description="designs tried, each aimed past the misses")
     confirm_rtol: float = Field(1e-10, gt=0, lt=1e-3, description="event-simulation rtol")
     mesh_tol: float = Field(1e-5, gt=0, lt=1e-2, description="LGL mesh error tolerance")
     max_mesh_iterations: int = Field(8, ge=1, le=30)
@@ -173,6 +177,7 @@ class Designer:
         self.solve_options = SolveOptions(
             mesh_tol=self.options.mesh_tol,
             max_mesh_iterations=self.options.max_mesh_iterations,
+            max_iterations=MAX_NLP_ITERATIONS,
         )
 
     # -- pieces ----------------------------------------------------------------------------------
@@ -270,24 +275,22 @@ class Designer:
         if not self.options.enforce_requirements:
             return self.unconstrained(start, previous, progress)
         result: DesignResult | None = None
-        share = self.options.backoff
+        aimed = self.req.tightened(self.options.backoff)
         for round_ in range(self.options.rounds):
             tell(
                 progress,
                 0.1 + 0.6 * round_ / self.options.rounds,
-                f"closed-loop OCP, back-off {share:g}",
+                f"closed-loop OCP, round {round_ + 1}",
             )
-            solution = self.solve(
-                self.ocp(self.req.tightened(share)), self.options.objective, start, previous
-            )
+            solution = self.solve(self.ocp(aimed), self.options.objective, start, previous)
             if not solution.success:
                 break
             previous = solution
-            result = self.judged(self.theta(solution), solution.status, share)
+            result = self.judged(self.theta(solution), solution.status, self.options.backoff)
             result.solution = solution
             if result.success:
                 break
-            share *= 10
+            aimed = aimed.moved_past(result.verdicts)
         timings["design"] = time.perf_counter() - started
         if result is None or not result.success:
             tell(progress, 0.8, "no design meets the requirements: elastic diagnosis")
