@@ -1,0 +1,112 @@
+"""Laws designed to the requirements of web cases 1 and 2, re-simulated independently."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from workbench.cli import app
+from workbench.sim.options import SimulationOptions
+from workbench.sim.simulate import simulate
+from workbench.spinweb.design.designer import DesignOptions, design_law
+from workbench.spinweb.design.families import family
+from workbench.spinweb.design.pipeline import reference_from_case
+from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
+from workbench.spinweb.requirements import case_requirements, evaluate, trajectory_of_simulation
+from workbench.tomlfile import read_toml
+
+CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def optimum():
+    """name -> (case dict, optimal reference) for web cases 1 and 2 (each solved once)."""
+    cases = {}
+    for name in ("web-case1", "web-case2"):
+        data = read_toml(CASES / f"{name}.toml")
+        cases[name] = data, reference_from_case(data, name)
+    return cases
+
+
+@pytest.fixture(scope="module")
+def designs(optimum):
+    """(case, law) -> design for effort, for both MK-type families on both cases."""
+    out = {}
+    for name, (data, reference) in optimum.items():
+        for law in ("mk-power", "mk-modified"):
+            out[name, law] = design_law(reference, law, case_requirements(data))
+    return out
+
+
+@pytest.mark.parametrize("name", ["web-case1", "web-case2"])
+@pytest.mark.parametrize("law", ["mk-power", "mk-modified"])
+def test_a_designed_law_meets_every_requirement_in_an_independent_event_simulation(
+    optimum, designs, name, law
+):
+    data, reference = optimum[name]
+    design = designs[name, law]
+    assert design.status == "pass", design.message
+    p = reference.parameters
+    built = family(law).law_for(list(design.parameters.values()), p)
+    x0, regime = hub_coiled_initial_state(p)
+    options = SimulationOptions(t_end=p.final_time, rtol=1e-10, atol=1e-10, max_step=0.1)
+    run = simulate(HUB_COILED, p.constants(), built, x0, regime, options)
+    verdicts = evaluate(trajectory_of_simulation(run), case_requirements(data))
+    assert verdicts.passed, verdicts.message
+    # least effort puts the law on a limit: some requirement is met with under 2 % to spare
+    relative = [
+        item.margin / abs(item.limit) for item in verdicts.items if item.measured and item.limit
+    ]
+    assert min(relative) < 0.02
+
+
+def test_closeness_design_is_closer_to_the_optimal_torque_than_the_effort_design(optimum, designs):
+    data, reference = optimum["web-case1"]
+    effort = designs["web-case1", "mk-power"]
+    options = DesignOptions(objective="closeness")
+    closest = design_law(reference, "mk-power", case_requirements(data), options)
+    assert closest.status == "pass", closest.message
+    assert closest.closeness < effort.closeness
+    assert closest.effort_ratio > effort.effort_ratio  # the effort design has the least ∫M²
+    free = design_law(
+        reference,
+        "mk-power",
+        case_requirements(data),
+        DesignOptions(objective="closeness", enforce_requirements=False),
+    )
+    assert free.closeness <= closest.closeness * (1 + 1e-6)
+
+
+def test_an_unreachable_requirement_set_fails_and_names_the_binding_requirement(optimum):
+    """The MK-law drives ω towards ω₀ (Eq. 4.1): it cannot end within 1 % of ω_f < ω₀."""
+    data, reference = optimum["web-case1"]
+    result = design_law(reference, "mk", case_requirements(data))
+    assert result.status == "fail"
+    assert [b.requirement for b in result.bindings] == ["final_omega"]
+    binding = result.bindings[0]
+    assert binding.together > 0.1 and binding.alone > 0.1  # ω(t_f) > 10 % off, whatever M̂
+    assert result.verdicts["final_omega"].value == pytest.approx(binding.together + 0.01, rel=0.05)
+
+
+def test_design_command_exits_1_on_fail_with_the_binding_in_json(tmp_path):
+    db = f"sqlite:///{tmp_path / 'runs.db'}"
+    runner = CliRunner()
+    case = str(CASES / "web-case1.toml")
+    failed = runner.invoke(app, ["design", case, "--law", "mk", "--json", "--db", db])
+    assert failed.exit_code == 1, failed.output
+    summary = json.loads(failed.stdout.splitlines()[-1])
+    assert summary["status"] == "fail"
+    assert summary["bindings"][0]["requirement"] == "final_omega"
+    assert summary["verdicts"]["final_omega"]["pass"] is False
+    passed = runner.invoke(app, ["design", case, "--law", "mk-modified", "--json", "--db", db])
+    assert passed.exit_code == 0, passed.output
+    summary = json.loads(passed.stdout.splitlines()[-1])
+    assert summary["status"] == "pass"
+    assert all(v["pass"] for v in summary["verdicts"].values() if v["measured"])
+    assert math.isfinite(summary["effort_ratio"]) and summary["effort_ratio"] > 1
+    assert np.isclose(summary["parameters"]["omega_f"], 0.9425 * 0.99, rtol=2e-3)
