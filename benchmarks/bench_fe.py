@@ -69,7 +69,7 @@ def main() -> None:
     print(f"ratio numba/numpy : {fast / slow:8.1f}")
     if not args.skip_deployment:
         result = run_case(case)
-        s = result.summary
+        s = result.summary()
         print(
             f"default arm deployment ({s['steps'] * s['dt']:.0f} s simulated, {s['steps']} steps):"
             f" wall {s['wall_seconds']:.2f} s, {s['element_updates_per_second'] / 1e6:.1f} M/s,"

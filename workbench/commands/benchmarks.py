@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.table import Table
 
 import problems
+from workbench.commands.exits import exit_with
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solve import solve
 from workbench.spinweb.case import load_case
@@ -45,7 +46,7 @@ def benchmark_table() -> tuple[Table, bool]:
         seconds = time.perf_counter() - start
         reference = spec.reference
         error = reference.error(solution.objective)
-        ok = solution.status == "optimal" and error <= reference.reference_tol
+        ok = solution.success and error <= reference.reference_tol
         all_ok &= ok
         table.add_row(
             problem.name,
@@ -69,4 +70,4 @@ def register(app: typer.Typer) -> None:
         with console.status("solving the benchmark problems with mesh refinement ..."):
             table, all_ok = benchmark_table()
         console.print(table)
-        raise typer.Exit(0 if all_ok else 1)
+        exit_with(all_ok)
