@@ -81,7 +81,7 @@ def test_solve_points_warm_start_from_their_neighbour(tmp_path, store_url, two_w
     body = """
 command = "solve"
 [options]
-tol = 1e-8
+mesh_tol = 1e-8
 [[axis]]
 parameter = "constants.g"
 values = [9.80665, 4.0, 1.0]
