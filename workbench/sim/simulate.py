@@ -128,10 +128,11 @@ class _Run:
 
     def _watchdog(self, t: float, y: np.ndarray) -> float:
         """t_trip − t: positive until a cap trips at the end of an accepted step, then a root
-        just before that step's end (monotone in t, so the event locator can bracket it)."""
+        just before that step's end, or exactly at the segment's start when it trips there
+        (monotone in t, so the event locator can bracket it)."""
         watch = self.watch
         if watch.trip_time is None and watch.tripped(y):
-            watch.trip_time = t - 1e-9 * max(abs(t - self.t), 1e-300)
+            watch.trip_time = t - 1e-9 * abs(t - self.t)
         return (math.inf if watch.trip_time is None else watch.trip_time) - t
 
     def _log(self, t: float, kind: str, detail: str = "") -> None:
