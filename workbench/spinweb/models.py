@@ -32,6 +32,12 @@ def _snap(value: float):
     return snap
 
 
+def _arm_angle(name: str, angle: float, direction: int, target: str) -> Guard:
+    """The switch where α crosses ``angle`` (∓π/2: the arm leaves or meets the hub) in
+    ``direction``; α is snapped onto ``angle``."""
+    return Guard(name, lambda x, p, m: x[1] - angle, direction, target=target, snap=_snap(angle))
+
+
 def _coiled_outputs(direction: int):
     tension = hc.coiled_clockwise_tension if direction < 0 else hc.coiled_counterclockwise_tension
 
@@ -79,13 +85,7 @@ HUB_COILED = HybridModel(
             name="coiled_clockwise",
             rhs=hc.coiled_clockwise_rhs,
             guards=(
-                Guard(
-                    "coiled off clockwise",
-                    lambda x, p, m: x[1] + _HALF_PI,
-                    +1,
-                    target="straight",
-                    snap=_snap(-_HALF_PI),
-                ),
+                _arm_angle("coiled off clockwise", -_HALF_PI, +1, "straight"),
                 _fully_recoiled(hc.CLOCKWISE),
             ),
             outputs=_coiled_outputs(hc.CLOCKWISE),
@@ -95,20 +95,8 @@ HUB_COILED = HybridModel(
             name="straight",
             rhs=hc.straight_rhs,
             guards=(
-                Guard(
-                    "re-coiling clockwise",
-                    lambda x, p, m: x[1] + _HALF_PI,
-                    -1,
-                    target="coiled_clockwise",
-                    snap=_snap(-_HALF_PI),
-                ),
-                Guard(
-                    "coiling counter-clockwise",
-                    lambda x, p, m: x[1] - _HALF_PI,
-                    +1,
-                    target="coiled_counterclockwise",
-                    snap=_snap(_HALF_PI),
-                ),
+                _arm_angle("re-coiling clockwise", -_HALF_PI, -1, "coiled_clockwise"),
+                _arm_angle("coiling counter-clockwise", _HALF_PI, +1, "coiled_counterclockwise"),
             ),
             outputs=_straight_outputs,
             coiled=False,
@@ -117,13 +105,7 @@ HUB_COILED = HybridModel(
             name="coiled_counterclockwise",
             rhs=hc.coiled_counterclockwise_rhs,
             guards=(
-                Guard(
-                    "coiled off counter-clockwise",
-                    lambda x, p, m: x[1] - _HALF_PI,
-                    -1,
-                    target="straight",
-                    snap=_snap(_HALF_PI),
-                ),
+                _arm_angle("coiled off counter-clockwise", _HALF_PI, -1, "straight"),
                 _fully_recoiled(hc.COUNTERCLOCKWISE),
             ),
             outputs=_coiled_outputs(hc.COUNTERCLOCKWISE),
