@@ -8,6 +8,8 @@ from typing import Any
 import dash
 from dash import dcc, html
 
+from .records import recent_runs
+
 #: (path, title) of the pages in the order of the top bar.
 PAGES = (
     ("/", "Cases"),
@@ -59,6 +61,23 @@ def run_options(frame_rows) -> list[dict[str, str]]:
         }
         for row in frame_rows.itertuples()
     ]
+
+
+def run_picker(
+    label: str,
+    picker_id: str,
+    chosen: Sequence[str],
+    kinds: Sequence[str] | None = None,
+    extra: Sequence[Any] = (),
+    multi: bool = True,
+) -> html.Div:
+    """A page's run choice: a panel with a labelled dropdown of the chosen and recent runs (of
+    ``kinds``), the chosen ones selected (the first only where ``multi`` is off), then ``extra``."""
+    value = list(chosen) if multi else (chosen[0] if chosen else None)
+    dropdown = dcc.Dropdown(
+        id=picker_id, options=run_options(recent_runs(chosen, kinds)), value=value, multi=multi
+    )
+    return html.Div([html.Label(label), dropdown, *extra], className="panel")
 
 
 def split_ids(text: str | None) -> list[str]:

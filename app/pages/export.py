@@ -13,8 +13,8 @@ from dash import Input, Output, State, callback, dcc, html, no_update
 from workbench.errors import InputError
 from workbench.spinweb.design.table import FORMATS, table_from_records, write_table
 
-from ..layout import run_options, split_ids, table
-from ..records import load_records, recent_runs
+from ..layout import run_picker, split_ids, table
+from ..records import load_records
 
 SUFFIX = {"csv": "csv", "json": "json", "latex": "tex", "xlsx": "xlsx"}
 PREVIEW = ("case", "law", "mode", "fitted", "fit_error", "omega_min", "fit_run_id")
@@ -25,15 +25,12 @@ def layout(runs: str | None = None, **_query) -> html.Div:
     return html.Div(
         [
             html.H2("Export"),
-            html.Div(
-                [
-                    html.Label("Fit runs"),
-                    dcc.Dropdown(
-                        id="export-runs",
-                        options=run_options(recent_runs(chosen, ("fit",))),
-                        value=chosen,
-                        multi=True,
-                    ),
+            run_picker(
+                "Fit runs",
+                "export-runs",
+                chosen,
+                ("fit",),
+                extra=[
                     html.Label("Format"),
                     dcc.RadioItems(
                         id="export-format", options=list(FORMATS), value="csv", inline=True
@@ -42,7 +39,6 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                     html.Span(id="export-message", className="status-bad"),
                     dcc.Download(id="export-download"),
                 ],
-                className="panel",
             ),
             html.Div(preview_content(chosen), id="export-preview", className="panel"),
         ]

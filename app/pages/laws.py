@@ -18,8 +18,8 @@ from workbench.errors import InputError
 from ..design_action import design_panel
 from ..figures import LAYOUT, label_of
 from ..law_views import JUDGED_KINDS, law_panel, laws_comparison
-from ..layout import run_options, split_ids
-from ..records import load_records, recent_runs
+from ..layout import run_picker, split_ids
+from ..records import load_records
 
 LAW_KINDS = ("fit", "design", "robust")
 MARGIN_AXES = {"delay": "actuator delay [s]", "scale": "M̂ scale factor [-]"}
@@ -30,18 +30,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
     return html.Div(
         [
             html.H2("Laws"),
-            html.Div(
-                [
-                    html.Label("Fit, design and robustness runs"),
-                    dcc.Dropdown(
-                        id="laws-runs",
-                        options=run_options(recent_runs(chosen, LAW_KINDS)),
-                        value=chosen,
-                        multi=True,
-                    ),
-                ],
-                className="panel",
-            ),
+            run_picker("Fit, design and robustness runs", "laws-runs", chosen, LAW_KINDS),
             html.Div(laws_content(chosen), id="laws-content"),
             design_panel(),
         ]

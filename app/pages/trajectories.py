@@ -9,8 +9,8 @@ from dash import Input, Output, callback, dcc, html
 from workbench.errors import InputError
 
 from ..figures import hamiltonian_figure, overlay_figure
-from ..layout import run_options, split_ids, table
-from ..records import load_records, recent_runs
+from ..layout import run_picker, split_ids, table
+from ..records import load_records
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
@@ -19,18 +19,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
     return html.Div(
         [
             html.H2("Trajectories"),
-            html.Div(
-                [
-                    html.Label("Runs to overlay"),
-                    dcc.Dropdown(
-                        id="trajectory-runs",
-                        options=run_options(recent_runs(chosen)),
-                        value=chosen,
-                        multi=True,
-                    ),
-                ],
-                className="panel",
-            ),
+            run_picker("Runs to overlay", "trajectory-runs", chosen),
             html.Div(summary, id="trajectory-summary", className="panel"),
             dcc.Graph(id="trajectory-figure", figure=figure, config={"displaylogo": False}),
             html.Div(solves, id="trajectory-solve"),

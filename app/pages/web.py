@@ -19,8 +19,8 @@ from workbench.errors import InputError
 from ..cache import get_cache
 from ..deployment import deployment_animation, stored_animation
 from ..figures import LAYOUT, label_of, overlay_figure
-from ..layout import run_options, split_ids
-from ..records import load_record, recent_runs
+from ..layout import run_picker, split_ids
+from ..records import load_record
 from ..store_access import fresh_store
 
 
@@ -33,21 +33,19 @@ def layout(runs: str | None = None, **_query) -> html.Div:
     return html.Div(
         [
             html.H2("Web"),
-            html.Div(
-                [
-                    html.Label("FE run"),
-                    dcc.Dropdown(
-                        id="web-run",
-                        options=run_options(recent_runs(chosen, ("fe",))),
-                        value=run_id,
-                    ),
+            run_picker(
+                "FE run",
+                "web-run",
+                chosen,
+                ("fe",),
+                extra=[
                     html.Div(message, id="web-message", className="muted"),
                     html.Progress(id="web-progress", value="0", max="100"),
                     html.Div(id="web-progress-text", className="muted"),
                     dcc.Store(id="web-replay"),
                     *pending,
                 ],
-                className="panel",
+                multi=False,
             ),
             html.Div(
                 [
