@@ -59,9 +59,14 @@ def start_state(reference: ReferenceTrajectory) -> tuple[list[float], str]:
 
 
 def closed_loop_run(
-    law, reference: ReferenceTrajectory, t_end: float | None = None, rtol: float = 1e-9
+    law,
+    reference: ReferenceTrajectory,
+    t_end: float | None = None,
+    rtol: float = 1e-9,
+    max_step: float | None = None,
 ) -> SimulationResult:
-    """Simulate ``law`` on the reference's model and web from its first sample to ``t_end``."""
+    """Simulate ``law`` on the reference's model and web from its first sample to ``t_end``
+    (``max_step`` default: a 500th of the reference's span)."""
     x0, regime = start_state(reference)
     t_end = reference.final_time if t_end is None else t_end
     options = SimulationOptions(
@@ -69,7 +74,7 @@ def closed_loop_run(
         t_end=t_end,
         rtol=rtol,
         atol=rtol,
-        max_step=(reference.final_time - reference.t[0]) / 500,
+        max_step=max_step or (reference.final_time - reference.t[0]) / 500,
         max_wall_seconds=30.0,
     )
     model = MODELS[reference.model]

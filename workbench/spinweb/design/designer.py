@@ -45,8 +45,12 @@ from .law_ocp import ClosedLoopOCP
 from .reference import ReferenceTrajectory
 
 Progress = Callable[[float, str], None] | None
-#: IPOPT iterations per solve: a closed-loop OCP converges in tens; thousands mean it is lost.
-MAX_NLP_ITERATIONS = 500
+#: Largest step [s] of the confirming simulation: fine enough to resolve the hub's dip below
+#: ω_min between output samples (the verdict takes min ω over the samples).
+CONFIRM_MAX_STEP = 0.05
+#: IPOPT iterations allowed from the nominal start before the design restarts inside ω ≥ ω_min
+#: (a closed-loop OCP that converges from there needs a few hundred).
+NOMINAL_START_ITERATIONS = 600
 Objective = Literal["effort", "closeness"]
 
 
@@ -177,7 +181,6 @@ class Designer:
         self.solve_options = SolveOptions(
             mesh_tol=self.options.mesh_tol,
             max_mesh_iterations=self.options.max_mesh_iterations,
-            max_iterations=MAX_NLP_ITERATIONS,
         )
 
     # -- pieces ----------------------------------------------------------------------------------
@@ -191,39 +194,44 @@ class Designer:
             (reference.t, reference.torque),
         )
 
-    def start(self) -> tuple[dict[str, float], SimulationResult]:
-        """The family's nominal start (peak optimal torque) with the least M̂ (doubled, at most
-        to M_max, then bisected three times) whose closed loop straightens the arms before the
-        residual window and keeps ω above ω_min: a start inside the ω_min bound spares IPOPT
-        a restoration phase, and the least such M̂ keeps clear of the oscillating high gains."""
+    def start(self, within_omega_min: bool = False) -> tuple[dict[str, float], SimulationResult]:
+        """The family's nominal start (peak optimal torque) with M̂ doubled (at most to M_max)
+        until the arms straighten before the residual window.  ``within_omega_min``: then also
+        until ω stays above ω_min, and bisected back three times to the least such M̂ (a start
+        inside the ω_min bound spares IPOPT a restoration phase; the least such M̂ keeps clear
+        of the oscillating high gains)."""
         theta = np.asarray(self.family.start(self.reference), dtype=float)
         theta[0] = min(theta[0], 0.5 * self.req.torque_max)
         run, low = self.simulate(theta, rtol=1e-8), None
-        while not self.acceptable_start(run) and theta[0] < self.req.torque_max:
+        while not self.acceptable(run, within_omega_min) and theta[0] < self.req.torque_max:
             low = theta[0]
             theta[0] = min(2 * theta[0], self.req.torque_max)
             run = self.simulate(theta, rtol=1e-8)
-        if low is not None and self.acceptable_start(run):
+        if within_omega_min and low is not None and self.acceptable(run, True):
             high = theta[0]
             for _ in range(3):
                 theta[0] = 0.5 * (low + high)
                 trial = self.simulate(theta, rtol=1e-8)
-                if self.acceptable_start(trial):
+                if self.acceptable(trial, True):
                     high, run = theta[0], trial
                 else:
                     low = theta[0]
             theta[0] = high
         return dict(zip(self.family.names, map(float, theta), strict=True)), run
 
-    def acceptable_start(self, run: SimulationResult) -> bool:
-        """Arms straight before the residual window, ω ≥ ω_min throughout."""
+    def acceptable(self, run: SimulationResult, within_omega_min: bool) -> bool:
+        """Arms straight before the residual window (and ω ≥ ω_min throughout)."""
         window_start = self.req.final_time * (1 - self.req.residual_window)
         straight = run.straight_time is not None and run.straight_time < window_start
+        if not within_omega_min:
+            return straight
         return straight and float(np.min(run.omega)) >= self.req.omega_min
 
-    def simulate(self, theta, rtol: float) -> SimulationResult:
+    def simulate(self, theta, rtol: float, max_step: float | None = None) -> SimulationResult:
         law = self.family.build(list(theta), self.reference)
-        return closed_loop_run(law, self.reference, t_end=self.req.final_time, rtol=rtol)
+        return closed_loop_run(
+            law, self.reference, t_end=self.req.final_time, rtol=rtol, max_step=max_step
+        )
 
     def theta(self, solution: Solution) -> dict[str, float]:
         return {name: float(solution.parameters[name]) for name in self.family.names}
@@ -236,16 +244,23 @@ class Designer:
         previous: Solution | None,
         slack_weights: dict[str, float] | None = None,
         refine: bool = True,
+        max_iterations: int | None = None,
     ) -> Solution:
         """Solve the closed-loop OCP (``slack_weights``: see :meth:`ClosedLoopOCP.problem`)."""
         problem = ocp.problem(objective, slack_weights)
         ocp.apply_guess(problem, *start)
-        options = dataclasses.replace(self.solve_options, refine=refine)
+        options = dataclasses.replace(
+            self.solve_options,
+            refine=refine,
+            max_iterations=max_iterations or self.solve_options.max_iterations,
+        )
         return solve(problem, options, previous=previous)
 
     def judged(self, theta: dict[str, float], ocp_status: str, backoff: float) -> DesignResult:
         """Confirm ``theta`` by an event simulation at the tight tolerance and judge it."""
-        run = self.simulate(list(theta.values()), rtol=self.options.confirm_rtol)
+        run = self.simulate(
+            list(theta.values()), rtol=self.options.confirm_rtol, max_step=CONFIRM_MAX_STEP
+        )
         verdicts = evaluate(trajectory_of_simulation(run), self.req)
         effort, closeness = torque_measures(run, self.reference, self.req.final_time)
         return DesignResult(
@@ -275,6 +290,7 @@ class Designer:
         if not self.options.enforce_requirements:
             return self.unconstrained(start, previous, progress)
         result: DesignResult | None = None
+        retried = False
         aimed = self.req.tightened(self.options.backoff)
         for round_ in range(self.options.rounds):
             tell(
@@ -282,7 +298,14 @@ class Designer:
                 0.1 + 0.6 * round_ / self.options.rounds,
                 f"closed-loop OCP, round {round_ + 1}",
             )
-            solution = self.solve(self.ocp(aimed), self.options.objective, start, previous)
+            first_try = NOMINAL_START_ITERATIONS if result is None and not retried else None
+            solution = self.solve(
+                self.ocp(aimed), self.options.objective, start, previous, max_iterations=first_try
+            )
+            if not solution.success and result is None and not retried:
+                # lost from the nominal start: once more from a start inside ω ≥ ω_min
+                start, previous, retried = self.start(within_omega_min=True), None, True
+                solution = self.solve(self.ocp(aimed), self.options.objective, start, None)
             if not solution.success:
                 break
             previous = solution
