@@ -20,7 +20,11 @@ from workbench.ps.transcription import Transcription
 from workbench.spinweb.case import load_case
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "problems" / "benchmarks"
-ALTERNATIVES = ("sqp", "cyipopt", "pyomo")
+ALTERNATIVES = (
+    "sqp",
+    pytest.param("cyipopt", marks=pytest.mark.backends),
+    pytest.param("pyomo", marks=pytest.mark.backends),
+)
 PROBLEMS = ("brachistochrone", "hager", "double_integrator")
 
 
@@ -105,6 +109,7 @@ def test_vector_fields_several_phases_and_linkages(backend):
     np.testing.assert_allclose(coast.states[:, -1], burn.states[:, 0], atol=1e-10)
 
 
+@pytest.mark.backends
 def test_pyomo_model_rows_equal_the_casadi_rows():
     """Same NLP, row for row: the Pyomo rows and objective at a point equal CasADi's g and f."""
     import casadi as ca
@@ -132,6 +137,7 @@ def test_pyomo_model_rows_equal_the_casadi_rows():
     assert pyo.value(built.model.objective) == pytest.approx(f, rel=1e-14)
 
 
+@pytest.mark.backends
 @pytest.mark.parametrize(
     ("name", "args"),
     [
@@ -180,6 +186,7 @@ def test_an_iteration_limit_reports_not_converged(backend):
     assert result.iterations == 2
 
 
+@pytest.mark.backends
 def test_cyipopt_reports_a_locally_infeasible_problem():
     import casadi as ca
 
@@ -216,6 +223,7 @@ def test_a_missing_package_makes_the_backend_unavailable(monkeypatch, backend, m
     assert solution.lam_g is None  # nothing decoded from a solve that did not run
 
 
+@pytest.mark.backends
 def test_pyomo_without_the_compiled_asl_library_is_unavailable(monkeypatch):
     from pyomo.contrib.pynumero.asl import AmplInterface
 

@@ -1,7 +1,7 @@
 """``workbench benchmarks``: the benchmark optimal control problems against their references.
 
 Solves every problem of ``problems/benchmarks`` with mesh refinement and prints each computed
-optimum beside its published reference value (REFERENCES §4).
+optimum beside its published reference value (docs/references.md §4).
 """
 
 from __future__ import annotations
