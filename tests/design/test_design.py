@@ -65,21 +65,28 @@ def test_a_designed_law_meets_every_requirement_in_an_independent_event_simulati
     assert min(relative) < 0.02
 
 
-def test_closeness_design_is_closer_to_the_optimal_torque_than_the_effort_design(optimum, designs):
+def test_closeness_is_bought_by_the_requirements(optimum, designs):
+    """Thesis Fig. 4.6: how close can the power law come to the optimal torque history?
+
+    With the requirements met, ω_min and the final rate are both active, so the two parameters
+    sit at one vertex and the closeness design is the effort design; without the requirements
+    the power law comes much closer to M*(t), and then fails ω_min and ω_f."""
     data, reference = optimum["web-case1"]
     effort = designs["web-case1", "mk-power"]
     options = DesignOptions(objective="closeness")
     closest = design_law(reference, "mk-power", case_requirements(data), options)
     assert closest.status == "pass", closest.message
-    assert closest.closeness < effort.closeness
-    assert closest.effort_ratio > effort.effort_ratio  # the effort design has the least ∫M²
+    assert closest.closeness <= effort.closeness * (1 + 1e-3)
+    assert closest.effort_ratio >= effort.effort_ratio * (1 - 1e-3)
     free = design_law(
         reference,
         "mk-power",
         case_requirements(data),
         DesignOptions(objective="closeness", enforce_requirements=False),
     )
-    assert free.closeness <= closest.closeness * (1 + 1e-6)
+    assert free.closeness < 0.6 * closest.closeness
+    assert free.status == "fail"
+    assert {"omega_min", "final_omega"} <= {item.name for item in free.verdicts.failing}
 
 
 def test_an_unreachable_requirement_set_fails_and_names_the_binding_requirement(optimum):
