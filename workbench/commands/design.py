@@ -10,7 +10,7 @@ import typer
 from rich.console import Console
 
 from workbench.commands.exits import exit_with, exits_on_error
-from workbench.commands.fit import fit_inputs
+from workbench.commands.fit import fit_inputs, print_verdicts
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
 from workbench.store.keys import json_safe
@@ -29,13 +29,7 @@ def _print(summary: dict) -> None:
     typer.echo(
         f"effort ∫M²/J* = {summary['effort_ratio']:.6g}, closeness = {summary['closeness']:.6g}"
     )
-    typer.echo("requirements (event simulation, rtol 1e-10):")
-    for name, verdict in summary["verdicts"].items():
-        word = "pass" if verdict["pass"] else ("n/a" if not verdict["measured"] else "FAIL")
-        typer.echo(
-            f"  {word:4} {name:22} value {verdict['value']:.6g} {verdict['unit']}, "
-            f"limit {verdict['limit']:.6g}, margin {verdict['margin']:.3g}"
-        )
+    print_verdicts(summary["verdicts"])
     if summary.get("robust"):
         typer.echo(f"robust: {summary['robust']['message']}")
     if summary.get("fe"):
