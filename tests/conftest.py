@@ -62,11 +62,13 @@ EXTERNAL = {
 #: an FE run or a 1,000-run store.  ``make test-fast`` leaves them out.
 SLOW = (
     "tests/app/test_dashboard_runs_paging.py",
+    "tests/app/test_dashboard_laws.py",
     "tests/app/test_dashboard_serve.py::test_serve_uses_the_given_store",
     "tests/app/test_plotly_bundle.py::test_every_trace_type_the_pages_draw_is_in_the_bundle",
     "tests/app/test_web_deployment.py",
     "tests/batch/test_sweeps_on_dask.py",
     "tests/design/test_commands.py::test_fit_prints_the_spool_law_fitted_to_its_simulated_run",
+    "tests/design/test_commands.py::test_robust_exits_0_when_the_lower_bound_reaches_the_target",
     "tests/design/test_commands.py::test_robust_prints_success_rate_interval_and_margins",
     "tests/design/test_design_aid.py::test_margin_is_cut_where_larger_scales_fail",
     "tests/design/test_design_aid.py::test_recommendation_is_the_least_robust_scale_plus_the_margin",
