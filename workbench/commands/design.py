@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
@@ -11,9 +10,9 @@ from rich.console import Console
 
 from workbench.commands.exits import exit_with, exits_on_error
 from workbench.commands.fit import fit_inputs, print_verdicts
+from workbench.commands.output import print_and_exit, print_parameters
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
-from workbench.store.keys import json_safe
 
 OBJECTIVES = ("effort", "closeness")
 
@@ -21,11 +20,7 @@ OBJECTIVES = ("effort", "closeness")
 def _print(summary: dict) -> None:
     typer.echo(f"law: {summary['law']} designed for {summary['objective']}: {summary['status']}")
     typer.echo(f"  {summary['message']}")
-    typer.echo("parameters:")
-    for name, value in summary["parameters"].items():
-        typer.echo(f"  {name} = {value:.8g} {summary['units'][name]}")
-    for name, value in summary["fixed"].items():
-        typer.echo(f"  {name} = {value:.8g} (fixed)")
+    print_parameters(summary)
     typer.echo(
         f"effort ∫M²/J* = {summary['effort_ratio']:.6g}, closeness = {summary['closeness']:.6g}"
     )
@@ -128,12 +123,7 @@ def design_command(
         from workbench.spinweb.design.front import front_figure
 
         front_figure(pd.DataFrame(payload["front"])).write_html(front)
-    if as_json:
-        typer.echo(json.dumps(json_safe(summary)))
-    else:
-        _print(summary)
-    launched.finish()
-    exit_with(record.success)
+    print_and_exit(launched, summary, as_json, _print)
 
 
 def register(app: typer.Typer) -> None:

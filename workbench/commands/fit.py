@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
 
-from workbench.commands.exits import exit_with, exits_on_error
+from workbench.commands.exits import exits_on_error
+from workbench.commands.output import print_and_exit, print_parameters
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
-from workbench.store.keys import json_safe
 
 
 def fit_inputs(target: str, law: str, mode: str, db: str | None):
@@ -54,11 +53,7 @@ def print_verdicts(verdicts: dict) -> None:
 def _print(summary: dict) -> None:
     typer.echo(f"law: {summary['law']} ({summary['mode']} fit; {summary['message']})")
     typer.echo(f"verdict: {summary['status']}")
-    typer.echo("parameters:")
-    for name, value in summary["parameters"].items():
-        typer.echo(f"  {name} = {value:.8g} {summary['units'][name]}")
-    for name, value in summary["fixed"].items():
-        typer.echo(f"  {name} = {value:.8g} (fixed)")
+    print_parameters(summary)
     typer.echo(f"fit_error: {number(summary['fit_error'])}")
     typer.echo("validation:")
     for name, value in summary["validation"].items():
@@ -126,12 +121,7 @@ def fit_command(
         outcome = launched.objects["outcome"]
         fig = law_comparison_figure(outcome.reference, {law: outcome.validation.run})
         fig.write_html(figure)
-    if as_json:
-        typer.echo(json.dumps(json_safe(summary)))
-    else:
-        _print(summary)
-    launched.finish()
-    exit_with(record.success)
+    print_and_exit(launched, summary, as_json, _print)
 
 
 def register(app: typer.Typer) -> None:

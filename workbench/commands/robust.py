@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
@@ -10,10 +9,10 @@ import typer
 from rich.console import Console
 from rich.progress import Progress
 
-from workbench.commands.exits import exit_with, exits_on_error
+from workbench.commands.exits import exits_on_error
+from workbench.commands.output import print_and_exit
 from workbench.errors import InputError
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
-from workbench.store.keys import json_safe
 
 from .fit import number
 
@@ -33,6 +32,22 @@ def _parameters(items: list[str]) -> dict[str, float] | None:
             raise InputError(f"--set {key.strip()}", "must be finite (got nan)")
         values[key.strip()] = float(value)
     return values
+
+
+def _print(summary: dict) -> None:
+    low, high = summary["ci95"]
+    typer.echo(f"verdict: {summary['status']} ({summary['message']})")
+    typer.echo(f"law: {summary['law']} {summary['parameters']}")
+    typer.echo(f"success_rate: {number(summary['success_rate'])} (ci95 {low:.4f}, {high:.4f})")
+    typer.echo(f"reversal_rate: {number(summary['reversal_rate'])}")
+    for curve, key in (("delay", "delay"), ("scale", "scale")):
+        typer.echo(f"margin vs {curve}:")
+        for point in summary["margins"][curve]:
+            typer.echo(
+                f"  {key} {point[key]:8.4g}: success {number(point['success_rate'])} "
+                f"[{point['ci95_low']:.3f}, {point['ci95_high']:.3f}] of {point['runs']}"
+            )
+    typer.echo(f"design: {summary['design']['message']}")
 
 
 def robust_command(
@@ -115,24 +130,7 @@ def robust_command(
         from workbench.spinweb.design.figures import margin_figure
 
         margin_figure({law: launched.objects["report"]}).write_html(figure)
-    if as_json:
-        typer.echo(json.dumps(json_safe(summary)))
-    else:
-        low, high = summary["ci95"]
-        typer.echo(f"verdict: {record.status} ({record.message})")
-        typer.echo(f"law: {law} {summary['parameters']}")
-        typer.echo(f"success_rate: {number(summary['success_rate'])} (ci95 {low:.4f}, {high:.4f})")
-        typer.echo(f"reversal_rate: {number(summary['reversal_rate'])}")
-        for curve, key in (("delay", "delay"), ("scale", "scale")):
-            typer.echo(f"margin vs {curve}:")
-            for point in summary["margins"][curve]:
-                typer.echo(
-                    f"  {key} {point[key]:8.4g}: success {number(point['success_rate'])} "
-                    f"[{point['ci95_low']:.3f}, {point['ci95_high']:.3f}] of {point['runs']}"
-                )
-        typer.echo(f"design: {payload['design']['message']}")
-    launched.finish()
-    exit_with(record.success)
+    print_and_exit(launched, summary, as_json, _print)
 
 
 def register(app: typer.Typer) -> None:
