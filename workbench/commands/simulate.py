@@ -10,20 +10,8 @@ import typer
 from rich.console import Console
 
 from workbench.commands.exits import exit_with, exits_on_error
-from workbench.errors import InputError
+from workbench.commands.settings import parse_settings
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
-
-
-def _parse_settings(items: list[str]) -> dict:
-    from workbench.spinweb.cases import parse_value
-
-    settings = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise InputError(f"--set {item}", "expected KEY=VALUE", "e.g. --set torque_max=3000")
-        settings[key.strip()] = parse_value(value.strip())
-    return settings
 
 
 def simulate_command(
@@ -46,7 +34,7 @@ def simulate_command(
     from workbench.spinweb.case import case_data
 
     err = Console(stderr=True)
-    settings = _parse_settings(set_ or [])
+    settings = parse_settings(set_ or [], "torque_max=3000")
     if t_end is not None:
         settings["simulation.t_end"] = t_end
     data = case_data(case, law, settings)
