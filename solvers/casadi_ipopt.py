@@ -16,6 +16,7 @@ IPOPT_STATUS = {
     "Infeasible_Problem_Detected": "infeasible",
     "Maximum_Iterations_Exceeded": "not_converged",
     "Maximum_CpuTime_Exceeded": "not_converged",
+    "Maximum_WallTime_Exceeded": "not_converged",
     "Search_Direction_Becomes_Too_Small": "not_converged",
     "Restoration_Failed": "not_converged",
     "Error_In_Step_Computation": "not_converged",
@@ -39,6 +40,8 @@ class CasadiIpopt(Backend):
             "sb": "yes",
             "linear_solver": "mumps",
         }
+        if options.max_seconds is not None:
+            ipopt["max_wall_time"] = max(float(options.max_seconds), 1e-3)
         if options.near_optimal_start:
             # Measured on web case 1: IPOPT iterations per refinement pass 26-35 -> 13-21.
             ipopt.update(mu_init=1e-5, bound_push=1e-6, bound_frac=1e-6)

@@ -2,15 +2,18 @@
 
 Bad user input (case file, expression, parameter, option) raises :class:`InputError`; a store or
 system that fails underneath a valid request (disk full, database lost) raises
-:class:`SystemFailure` (:class:`StoreError` for the results store).  Both carry a single line
-that names where the problem is, what is wrong and how to fix it; the CLI prints that line and
-exits with :attr:`ExitStatus.BAD_INPUT` or :attr:`ExitStatus.SYSTEM_FAILURE`.
+:class:`SystemFailure` (:class:`StoreError` for the results store); a job that crashes on valid
+input raises :class:`JobCrashed`.  Each carries a single line that names where the problem is,
+what is wrong and how to fix it; the CLI prints that line and exits with
+:attr:`ExitStatus.BAD_INPUT`, :attr:`ExitStatus.SYSTEM_FAILURE` or :attr:`ExitStatus.FAILED`.
 """
 
 from __future__ import annotations
 
+import traceback
 from collections.abc import Iterable
 from enum import IntEnum
+from pathlib import Path
 from typing import Any
 
 
@@ -46,6 +49,19 @@ class StoreError(SystemFailure):
     """The results store could not be written or read; nothing stored before was changed."""
 
 
+class JobCrashed(OneLineError, RuntimeError):
+    """A job that crashed on valid input: its own message and where it happened (the run is
+    stored with status "error"); the CLI exits with :attr:`ExitStatus.FAILED`."""
+
+
+def crash_line(error: BaseException) -> str:
+    """``"Type: message (at file.py:line)"`` of an unexpected exception, on one line."""
+    frames = traceback.extract_tb(error.__traceback__)
+    where = f" (at {Path(frames[-1].filename).name}:{frames[-1].lineno})" if frames else ""
+    text = (str(error).strip().splitlines() or [""])[0]
+    return f"{type(error).__name__}: {text}{where}"
+
+
 UNKNOWN_KEY_FIX = "remove it or check its spelling (extra keys are errors)"
 #: Location parts pydantic adds for union members and validators (not keys of the input).
 _TYPE_TAGS = frozenset({"bool", "int", "float", "str", "none"})
@@ -62,11 +78,20 @@ def input_error_from(
 
     The line names ``where`` and the field (``where.field``, or ``where: field`` with
     ``separator=": "``; list items as ``[i]``) and the value given.  A model validator names its
-    field by starting its message with ``"field: "``; an unknown key gets ``known`` as its fix."""
-    first = error.errors()[0]
+    field by starting its message with ``"field: "``; an unknown key gets ``known`` as its fix.
+    Of the errors of a union (a number or a table), a type mismatch of one member is passed
+    over for the problem inside another (``final_time.upper: is NaN``, not "should be a valid
+    number"); a NaN or an infinity where a finite number is needed says so."""
+    errors = error.errors()
+    first = next((item for item in errors if not item["type"].endswith("_type")), errors[0])
     field = field_path(first["loc"])
     message = first["msg"].removeprefix("Value error, ")
-    if first["type"] == "extra_forbidden":
+    if first["type"] == "finite_number":
+        value = first.get("input")
+        nan = isinstance(value, float) and value != value or str(value).lower() == "nan"
+        message = "is NaN" if nan else f"must be finite (got {value!r})"
+        fix = fix or ("give a number" if nan else "give a finite number")
+    elif first["type"] == "extra_forbidden":
         names = ", ".join(known)
         message, fix = "unknown key", f"use one of {names}" if names else UNKNOWN_KEY_FIX
     elif not field:

@@ -102,7 +102,7 @@ def run_main_job(
             f"designing the {law} law to the requirements ({objective})",
             "design",
             SOLVE_CASE,
-            {"law": law, "objective": objective, "solve_run_id": solve.run_id, "db": db},
+            {"law": law, "objective": objective, "solve_run_id": solve.run_id},
         )
         for law in LAWS
     ]

@@ -32,8 +32,9 @@ def test_degree_limits_must_be_ordered():
 
 
 def test_the_nlp_options_of_a_solve_have_the_same_names():
-    """nlp_tol, max_iterations, verbose and backend_options mean the same in both."""
+    """nlp_tol, max_iterations, verbose, backend_options and max_seconds (the budget) mean the
+    same in both."""
     shared = {f.name for f in dataclasses.fields(NLPOptions)} & {
         f.name for f in dataclasses.fields(SolveOptions)
     }
-    assert shared == {"nlp_tol", "max_iterations", "verbose", "backend_options"}
+    assert shared == {"nlp_tol", "max_iterations", "verbose", "backend_options", "max_seconds"}

@@ -40,6 +40,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from workbench.errors import InputError, input_error_from
 from workbench.jobs import job_inputs, job_module, load_job
+from workbench.limits import MAX_SWEEP_POINTS
+from workbench.numbers import case_json
 from workbench.store import run_key
 from workbench.tomlfile import read_toml
 
@@ -50,13 +52,13 @@ Scalar = float | int | str | bool
 class Axis(BaseModel):
     """One parameter and its values: a list, or a range (start, stop and num or step)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     parameter: str = Field(min_length=1)
-    values: list[Scalar] | None = None
+    values: list[Scalar] | None = Field(None, max_length=MAX_SWEEP_POINTS)
     start: float | None = None
     stop: float | None = None
-    num: int | None = None
+    num: int | None = Field(None, le=MAX_SWEEP_POINTS)
     step: float | None = None
 
     @model_validator(mode="after")
@@ -68,6 +70,11 @@ class Axis(BaseModel):
             self.start is None or self.stop is None or (self.num is None) == (self.step is None)
         ):
             raise ValueError(f"{self.parameter}: a range needs start, stop and one of num, step")
+        if ranged and self.step and abs((self.stop - self.start) / self.step) >= MAX_SWEEP_POINTS:
+            raise ValueError(
+                f"{self.parameter}: the range has more than {MAX_SWEEP_POINTS} points "
+                "(the limit of a sweep); use a larger step"
+            )
         return self
 
     def expanded(self) -> list[Scalar]:
@@ -87,13 +94,13 @@ class Axis(BaseModel):
 class ZipAxis(BaseModel):
     """Parameters that move together (equal lengths)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     zip: list[Axis] = Field(min_length=1)
 
 
 class SweepFile(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     name: str = ""
     command: Literal["solve", "simulate", "fit", "robust", "fe"]
@@ -206,11 +213,19 @@ def load_sweep(path: str | Path) -> Sweep:
     where = str(path)
     data = read_toml(path)
     spec = _validated_file(data, where)
+    case_json(spec.options, f"{where}: options")  # NaN, nesting and text limits
     case_path = (path.parent / spec.case).resolve()
     if not case_path.is_file():
         raise InputError(f"{where}: case", f"{case_path} not found", "give a path relative to it")
     base, source = job_inputs(spec.command, case_path)
     axes = [_axis_values(entry, where) for entry in spec.axis]
+    points = math.prod(len(values) for values in axes) if spec.combine == "product" else 0
+    if points > MAX_SWEEP_POINTS:
+        raise InputError(
+            f"{where}: axis",
+            f"the axes make {points} points, above the limit of {MAX_SWEEP_POINTS}",
+            "sweep fewer values or split the sweep",
+        )
     _check_parameters(spec.command, base, source, axes, where)
     if spec.combine == "zip":
         if len({len(values) for values in axes}) > 1:

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import errno
 import functools
+import os
 from collections.abc import Callable
 from typing import Any
 
 import typer
 
-from workbench.errors import ExitStatus, InputError, SystemFailure
+from workbench.errors import ExitStatus, InputError, JobCrashed, SystemFailure, crash_line
 
 #: The exit statuses, for the ``workbench --help`` text.
 EXIT_STATUS_HELP = (
@@ -27,9 +29,18 @@ def exit_with(success: bool) -> None:
     raise typer.Exit(exit_status(success))
 
 
+#: Errors of the system underneath, not of the path the user gave.
+SYSTEM_ERRNOS = {errno.ENOSPC, errno.EIO, errno.EDQUOT, errno.ENOMEM}
+#: Set to 1 to see the traceback of an unexpected error instead of its one line.
+TRACEBACK_VARIABLE = "WORKBENCH_TRACEBACK"
+
+
 def exits_on_error(command: Callable[..., Any]) -> Callable[..., Any]:
-    """``command`` printing an InputError or SystemFailure as one ``error:`` line on stderr and
-    exiting with status 2 or 3 (typer reads the wrapped signature)."""
+    """``command`` printing every error as one ``error:`` line on stderr, never a traceback:
+    InputError exits 2, SystemFailure 3, a crashed job (JobCrashed) 1; an OSError on a path the
+    user gave (an output file in a missing folder, a directory) 2, one of the system (disk
+    full) 3; any other exception 1, with its type and where it happened (set
+    ``WORKBENCH_TRACEBACK=1`` for the traceback).  Typer reads the wrapped signature."""
 
     @functools.wraps(command)
     def run(*args: Any, **kwargs: Any) -> Any:
@@ -41,5 +52,21 @@ def exits_on_error(command: Callable[..., Any]) -> Callable[..., Any]:
         except SystemFailure as error:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(ExitStatus.SYSTEM_FAILURE) from None
+        except JobCrashed as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(ExitStatus.FAILED) from None
+        except typer.Exit:
+            raise
+        except OSError as error:
+            if error.errno in SYSTEM_ERRNOS or not error.filename:
+                typer.echo(f"error: {error.strerror or error}", err=True)
+                raise typer.Exit(ExitStatus.SYSTEM_FAILURE) from None
+            typer.echo(f"error: {error.filename}: {error.strerror}; check the path", err=True)
+            raise typer.Exit(ExitStatus.BAD_INPUT) from None
+        except Exception as error:
+            if os.environ.get(TRACEBACK_VARIABLE) == "1":
+                raise
+            typer.echo(f"error: {crash_line(error)}", err=True)
+            raise typer.Exit(ExitStatus.FAILED) from None
 
     return run

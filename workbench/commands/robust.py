@@ -93,7 +93,6 @@ def robust_command(
         "seed": seed,
         "parameters": _parameters(set_ or []),
         "fit_run_id": fit_run,
-        "db": db if fit_run else None,
         "robustness": {"margin_samples": margin_samples, "workers": workers},
     }
     if target is not None:

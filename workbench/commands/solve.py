@@ -14,22 +14,31 @@ from rich.console import Console
 from solvers import BACKENDS
 from workbench.commands.exits import exit_with, exits_on_error
 from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.limits import DEFAULT_SOLVE_SECONDS
 from workbench.ps.figures import solution_figure
 from workbench.ps.solution import MeshIteration
 
 
 @contextmanager
-def stdout_to_stderr():
-    """Send file descriptor 1 (where IPOPT's C++ log goes) to stderr for the duration."""
+def native_output(quiet: bool = False):
+    """Send file descriptor 1 (where IPOPT's and CasADi's C++ logs go) to stderr for the
+    duration; ``quiet`` sends descriptors 1 and 2 (CVODES warnings too) to /dev/null instead."""
     sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
+    sys.stderr.flush()
+    saved = {fd: os.dup(fd) for fd in ((1, 2) if quiet else (1,))}
+    target = os.open(os.devnull, os.O_WRONLY) if quiet else 2
+    for fd in saved:
+        os.dup2(target, fd)
     try:
         yield
     finally:
         sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
+        sys.stderr.flush()
+        for fd, copy in saved.items():
+            os.dup2(copy, fd)
+            os.close(copy)
+        if quiet:
+            os.close(target)
 
 
 def register(app: typer.Typer) -> None:
@@ -45,7 +54,13 @@ def register(app: typer.Typer) -> None:
             True, help="refine the mesh (--no-refine: solve the declared mesh)"
         ),
         as_json: bool = typer.Option(False, "--json", help="print one JSON object on stdout"),
-        quiet: bool = typer.Option(False, help="no progress on stderr"),
+        quiet: bool = typer.Option(False, help="no progress and no solver output on stderr"),
+        max_seconds: float | None = typer.Option(
+            None,
+            "--max-seconds",
+            help="wall-clock budget [s]; past it the solve ends not_converged "
+            f"(default: the case's, else {DEFAULT_SOLVE_SECONDS:g})",
+        ),
         plot: Path | None = typer.Option(
             None, help="write plotly figures (trajectories, costates, convergence) to FILE.html"
         ),
@@ -62,11 +77,14 @@ def register(app: typer.Typer) -> None:
                 f"objective {item.objective:.10g}, error {item.max_error:.2e}"
             )
 
-        with stdout_to_stderr():
+        options = {"solver": solver, "mesh_tol": mesh_tol, "refine": refine}
+        if max_seconds is not None:
+            options["max_seconds"] = max_seconds
+        with native_output(quiet):
             launched = launch(
                 "solve",
                 case,
-                {"solver": solver, "mesh_tol": mesh_tol, "refine": refine},
+                options,
                 db=db,
                 store=not no_store,
                 force=force,

@@ -25,10 +25,41 @@ def scalar_metrics(summary: Mapping[str, Any], skip: Iterable[str] = ()) -> dict
     }
 
 
+#: The type an option must have, by the type of its default (None: the job checks it).
+_OPTION_TYPES = {bool: "true or false", int: "a whole number", float: "a number", str: "text"}
+
+
 def checked_options(options: Mapping[str, Any], defaults: Mapping[str, Any], kind: str) -> dict:
-    """``defaults`` updated by ``options``; InputError on a key the job does not know."""
+    """``defaults`` updated by ``options``; InputError on a key the job does not know (``db``:
+    the store is never an option) or a value not of its default's type (bool, int, float, str,
+    dict); a default of None leaves the check to the job."""
+    if "db" in options:
+        raise InputError(
+            f"{kind} options.db",
+            "the store is not a job option",
+            "the command's --db chooses it (the dashboard runs jobs on its own store)",
+        )
     unknown = sorted(set(options) - set(defaults))
     if unknown:
         known = ", ".join(defaults) or "none"
         raise InputError(f"{kind} options.{unknown[0]}", "unknown option", f"known: {known}")
+    for name, value in options.items():
+        default = defaults[name]
+        if default is None:
+            continue
+        if not _of_type(value, type(default)):
+            wanted = _OPTION_TYPES.get(type(default), type(default).__name__)
+            raise InputError(
+                f"{kind} options.{name}", f"must be {wanted} (got {value!r})", f"e.g. {default!r}"
+            )
     return {**defaults, **options}
+
+
+def _of_type(value: Any, wanted: type) -> bool:
+    if wanted is bool or isinstance(value, bool):
+        return isinstance(value, bool) and wanted is bool
+    if wanted is int:
+        return isinstance(value, int) or isinstance(value, float) and value.is_integer()
+    if wanted is float:
+        return isinstance(value, int | float)
+    return isinstance(value, wanted)

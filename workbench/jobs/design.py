@@ -1,6 +1,7 @@
 """The design job: an MK-type law designed to the case's requirements, confirmed and judged.
 
-Case: a web OCP case (solved here unless ``solve_run_id`` names a stored solve in store ``db``);
+Case: a web OCP case (solved here unless ``solve_run_id`` names a stored solve in the store at
+``store_url``, an argument and never an option);
 its ``[requirements]`` table sets the limits.  Options: ``law`` (mk, mk-power, mk-modified),
 ``objective`` ("effort": least ∫M² dt; "closeness": nearest the optimal torque history),
 ``design`` (fields of :class:`~workbench.spinweb.design.designer.DesignOptions`), ``front``
@@ -30,12 +31,13 @@ OPTIONS = {
     "law": "mk-power",
     "objective": "effort",
     "solve_run_id": None,
-    "db": None,
     "design": {},
     "front": False,
     "fe_case": None,
     "robust": None,
 }
+#: ``execute`` takes ``store_url=`` (the store that holds ``solve_run_id``).
+READS_STORE = True
 
 
 def _design_options(settings: dict):
@@ -63,7 +65,7 @@ def _robust(settings: dict, reference, requirements, design_options, progress):
 
 
 def execute(
-    case: dict, source: str, options: dict, progress=None, reference=None
+    case: dict, source: str, options: dict, progress=None, reference=None, store_url=None
 ) -> tuple[RunRecord, dict[str, Any]]:
     """Design, confirm, optionally sweep the front and correct on the FE web; build the record."""
     from workbench.spinweb.design.designer import design_law
@@ -81,7 +83,7 @@ def execute(
     requirements = case_requirements(case)
     timings: dict[str, float] = {}
     if reference is None:
-        reference = load_reference(case, source, settings, timings)
+        reference = load_reference(case, source, settings, timings, store_url)
     if settings["robust"] is not None:
         robust = _robust(settings, reference, requirements, design_options, progress)
         result = robust.chosen.design

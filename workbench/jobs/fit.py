@@ -2,8 +2,8 @@
 
 Case: a web OCP case (solved here), or a spool physics case (simulated: its trajectory is the
 reference).  Options: ``law`` (mk, mk-power, mk-modified, spool), ``mode`` ("curve" or
-"closed-loop"), ``solve_run_id`` (fit to that stored solve run instead of solving; ``db`` names
-the store), and the closed-loop cost settings of
+"closed-loop"), ``solve_run_id`` (fit to that stored solve run instead of solving; the store is
+the ``store_url`` argument, never an option), and the closed-loop cost settings of
 :class:`~workbench.spinweb.design.closed_loop.ClosedLoopOptions`.  The law is judged against the
 case's ``[requirements]`` over the reference's span
 (:func:`~workbench.spinweb.design.validation.requirements_until`); the record's status is that
@@ -24,9 +24,10 @@ OPTIONS = {
     "law": "mk-power",
     "mode": "closed-loop",
     "solve_run_id": None,
-    "db": None,
     "closed_loop": {},
 }
+#: ``execute`` takes ``store_url=`` (the store that holds ``solve_run_id``).
+READS_STORE = True
 
 
 def _check_model(case: dict, law: str) -> None:
@@ -42,15 +43,18 @@ def _check_model(case: dict, law: str) -> None:
         )
 
 
-def load_reference(case: dict, source: str, settings: dict, timings: dict):
-    """The reference trajectory: the stored solve ``solve_run_id``, else the case solved."""
+def load_reference(
+    case: dict, source: str, settings: dict, timings: dict, store_url: str | None = None
+):
+    """The reference trajectory: the stored solve ``solve_run_id`` (in the store at
+    ``store_url``), else the case solved."""
     from workbench.spinweb.design.pipeline import reference_from_case
     from workbench.spinweb.design.reference import from_record
 
     if settings["solve_run_id"]:
         from workbench.store import open_store
 
-        store = open_store(settings["db"])
+        store = open_store(store_url)
         try:
             return from_record(store.load(settings["solve_run_id"]))
         finally:
@@ -60,7 +64,7 @@ def load_reference(case: dict, source: str, settings: dict, timings: dict):
 
 
 def execute(
-    case: dict, source: str, options: dict, progress=None, reference=None
+    case: dict, source: str, options: dict, progress=None, reference=None, store_url=None
 ) -> tuple[RunRecord, dict[str, Any]]:
     """Fit, validate and build the "fit" record (``design.pipeline.fit_record``)."""
     from pydantic import ValidationError
@@ -76,7 +80,7 @@ def execute(
         raise input_error_from(error, "fit options.closed_loop") from None
     timings: dict[str, float] = {}
     if reference is None:
-        reference = load_reference(case, source, settings, timings)
+        reference = load_reference(case, source, settings, timings, store_url)
     requirements = requirements_until(case, reference.final_time)
     outcome = fit_law(
         reference, settings["law"], settings["mode"], closed_loop, progress, timings, requirements

@@ -13,7 +13,7 @@ from typing import Annotated, Any
 
 import typer
 
-from workbench.errors import ExitStatus, InputError
+from workbench.errors import ExitStatus, InputError, JobCrashed
 from workbench.store import RunRecord, StoreError, open_store, run_key
 
 from .registry import execute_job, job_inputs
@@ -74,7 +74,9 @@ def launch(
     """Run ``kind`` on ``case`` unless a finished run with the same key is stored.
 
     ``need_objects`` (figures that need in-memory results) always recomputes.  Bad input raises
-    InputError before anything runs or is stored; a store that cannot be opened too.
+    InputError before anything runs or is stored; a store that cannot be opened too.  A job
+    that crashed is stored with status "error" and raises :class:`JobCrashed` with its message.
+    ``db`` is also the store a job reads stored runs from; it is never a job option.
     """
     options = dict(options or {})
     data, source = job_inputs(kind, case, source)
@@ -86,8 +88,10 @@ def launch(
             launched = Launched(results.load(found), reused=True)
             results.close()
             return launched
-    record, objects = execute_job(kind, data, options, progress, source, **extra)
+    record, objects = execute_job(kind, data, options, progress, source, store_url=db, **extra)
     if record.status == "invalid":
+        if results is not None:
+            results.close()
         raise InputError("", record.message)
     launched = Launched(record, objects)
     if results is not None:
@@ -98,4 +102,6 @@ def launch(
             launched.store_error = str(error)
         finally:
             results.close()
+    if record.status == "error":
+        raise JobCrashed(f"{kind} job", record.message, launched.run_line())
     return launched

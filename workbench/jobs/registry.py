@@ -5,21 +5,25 @@ Each module ``workbench.jobs.<kind>`` exposes ``run(case, source, options, progr
 and the in-memory objects behind it), ``load(case, source)`` (validate the case,
 raising InputError; the batch runner checks sweep points with it before submitting) and
 ``normalise(case, source)`` (make the case dict self-contained, e.g. read a torque table file).
+A module whose ``execute`` reads stored runs sets ``READS_STORE = True`` and gets the store URL
+as ``store_url=``, never as an option (a URL may carry a password; options are keyed and stored).
+
+The case and the options are run, keyed and stored as :func:`workbench.numbers.case_json` makes
+them: a NaN is an InputError, ±inf stays "inf"/"-inf"; nothing is dropped before validation.
 """
 
 from __future__ import annotations
 
 import importlib
 import time
-import traceback
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from workbench.errors import InputError
+from workbench.errors import InputError, crash_line
+from workbench.numbers import case_json
 from workbench.store import RUN_KINDS, RunRecord, software_version
-from workbench.store.keys import json_safe
 
 #: Every kind the store knows maps to its job module.
 JOB_MODULES = {kind: f"workbench.jobs.{kind}" for kind in RUN_KINDS}
@@ -43,19 +47,31 @@ def job_module(kind: str) -> ModuleType:
 
 def _read_case(case: str | Path | Mapping[str, Any], source: str) -> tuple[dict, str]:
     if isinstance(case, Mapping):
-        return json_safe(dict(case)), source
+        return case_json(dict(case), source), source
     from workbench.tomlfile import read_toml
 
-    return json_safe(read_toml(case)), str(case)
+    return case_json(read_toml(case), str(case)), str(case)
 
 
 def job_inputs(
-    kind: str, case: str | Path | Mapping[str, Any], source: str = "case"
+    kind: str, case: str | Path | Mapping[str, Any], source: str = "case", files: bool = True
 ) -> tuple[dict, str]:
-    """The case as the self-contained JSON dict that is run, keyed and stored, and its source."""
+    """The case as the self-contained JSON dict that is run, keyed and stored, and its source.
+
+    ``files=False`` (the dashboard) refuses a case that names a file on this machine (a torque
+    table): no user input names a server-side path."""
     data, source = _read_case(case, source)
+    if not files:
+        from workbench.spinweb.case import refuse_file_references
+
+        refuse_file_references(data, source)
     normalise = getattr(job_module(kind), "normalise", None)
     return (normalise(data, source) if normalise else data), source
+
+
+def job_options(options: Mapping[str, Any] | None, kind: str) -> dict:
+    """Options as the JSON object that is run, keyed and stored (:func:`case_json`)."""
+    return case_json(dict(options or {}), f"{kind} options")
 
 
 def load_job(kind: str, case: dict, source: str = "case") -> None:
@@ -88,8 +104,9 @@ def run_job(
     **extra: Any,
 ) -> RunRecord:
     """Run one job; failures come back as records (status "invalid" for bad input, "error" for
-    a crash, with a one-line message), never as exceptions.  ``extra`` goes to the job's
-    ``execute`` (e.g. ``previous=`` for a solve warm start)."""
+    a crash, with a one-line message), never as exceptions.  ``extra`` goes to
+    :func:`execute_job` (``store_url``, ``files``) and the job's ``execute`` (e.g.
+    ``previous=`` for a solve warm start)."""
     return execute_job(kind, case, options, progress, source, **extra)[0]
 
 
@@ -99,15 +116,23 @@ def execute_job(
     options: Mapping[str, Any] | None = None,
     progress: Progress | None = None,
     source: str = "case",
+    store_url: str | None = None,
+    files: bool = True,
     **extra: Any,
 ) -> tuple[RunRecord, dict[str, Any]]:
-    """:func:`run_job` plus the in-memory objects the job made (for figures and warm starts)."""
-    options = json_safe(dict(options or {}))
-    data: dict = case if isinstance(case, Mapping) else {}
+    """:func:`run_job` plus the in-memory objects the job made (for figures and warm starts).
+
+    ``store_url`` is the store a job that reads stored runs opens (``READS_STORE``); ``files``
+    as for :func:`job_inputs`."""
+    options = dict(options or {})
+    data: dict = dict(case) if isinstance(case, Mapping) else {}
     start = time.perf_counter()
     try:
-        data, source = job_inputs(kind, case, source)
+        options = job_options(options, kind)
+        data, source = job_inputs(kind, case, source, files)
         module = job_module(kind)
+        if getattr(module, "READS_STORE", False):
+            extra["store_url"] = store_url
         if hasattr(module, "execute"):
             record, objects = module.execute(data, source, options, progress, **extra)
         else:
@@ -115,9 +140,7 @@ def execute_job(
     except InputError as error:
         return failed_record(kind, data, options, "invalid", str(error)), {}
     except Exception as error:  # a crash is a result with a status, not a traceback
-        where = traceback.extract_tb(error.__traceback__)[-1]
-        text = f"{type(error).__name__}: {error} (at {Path(where.filename).name}:{where.lineno})"
-        return failed_record(kind, data, options, "error", text.splitlines()[0]), {}
+        return failed_record(kind, data, options, "error", crash_line(error)), {}
     record.timings.setdefault("total", time.perf_counter() - start)
     record.software_version = record.software_version or software_version()
     return record, objects

@@ -1,16 +1,17 @@
 """The robust job: Monte-Carlo robustness of an MK-family law and the design aid.
 
 Which law: ``parameters`` (free parameters by name) if given; else a stored fit run
-(``fit_run_id`` in store ``db``); else the case's own [law] when it is a physics case with that
-law; else the web OCP case is solved and the law fitted (``mode``).  Options also take
-``samples``, ``seed`` and every field of
-:class:`~workbench.spinweb.design.robustness.RobustnessOptions`, plus ``target`` and
-``safety_margin`` of the design aid.  The lanes are judged with the case's ``[requirements]``
-up to the reference's t_f; the status is "pass" when the 95 % Wilson lower bound of the success
-rate is ≥ ``target`` (default :data:`~workbench.spinweb.design.robustness.TARGET_PROBABILITY`,
-also the design aid's robust-scale threshold), else "fail".  Payload: law, parameters,
-success_rate, ci95, reversal_rate, margins {"delay", "scale"}, design (the recommended M̂),
-uncertainty, verdict, target, criteria.
+(``fit_run_id``, in the store at the ``store_url`` argument); else the case's own [law] when it
+is a physics case with that law; else the web OCP case is solved and the law fitted
+(``mode``).  Options also take ``samples`` (at most :data:`~workbench.limits.MAX_SAMPLES`),
+``seed`` and every field of :class:`~workbench.spinweb.design.robustness.RobustnessOptions`,
+plus ``target`` and ``safety_margin`` of the design aid.  The lanes are judged with the case's
+``[requirements]`` up to the reference's t_f; the status is "pass" when the 95 % Wilson lower
+bound of the success rate is ≥ ``target`` (default
+:data:`~workbench.spinweb.design.robustness.TARGET_PROBABILITY`, also the design aid's
+robust-scale threshold), else "fail".  Payload: law, parameters, success_rate, ci95,
+reversal_rate, margins {"delay", "scale"}, design (the recommended M̂), uncertainty, verdict,
+target, criteria.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import time
 from typing import Any
 
 from workbench.errors import InputError, input_error_from
+from workbench.limits import MAX_SAMPLES
 from workbench.store import RunRecord, to_record
 
 from .common import checked_options
@@ -29,20 +31,21 @@ OPTIONS = {
     "seed": 0,
     "parameters": None,
     "fit_run_id": None,
-    "db": None,
     "mode": "closed-loop",
     "target": None,
     "safety_margin": 0.25,
     "robustness": {},
 }
+#: ``execute`` takes ``store_url=`` (the store that holds ``fit_run_id``).
+READS_STORE = True
 
 
-def _from_fit_record(run_id: str, db: str | None, key: str):
+def _from_fit_record(run_id: str, store_url: str | None, key: str):
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.reference import from_frames, parameters_of_case
     from workbench.store import open_store
 
-    store = open_store(db)
+    store = open_store(store_url)
     try:
         record = store.load(run_id)
     finally:
@@ -55,7 +58,9 @@ def _from_fit_record(run_id: str, db: str | None, key: str):
     return family(key).build(theta, reference), reference
 
 
-def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
+def _law_and_reference(
+    case: dict, source: str, settings: dict, timings: dict, store_url: str | None = None
+):
     from workbench.spinweb.case import WEB_OCP_KINDS, case_kind
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.pipeline import fit_law, nominal_reference, reference_from_case
@@ -66,7 +71,7 @@ def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
     if chosen.model != "hub-coiled":
         raise InputError("--law", f"robustness runs cover the hub-coiled laws, not {key!r}")
     if settings["fit_run_id"]:
-        return _from_fit_record(settings["fit_run_id"], settings["db"], key)
+        return _from_fit_record(settings["fit_run_id"], store_url, key)
     parameters = parameters_of_case(case)
     name = case.get("case", {}).get("name", "")
     given = settings["parameters"]
@@ -91,7 +96,7 @@ def _law_and_reference(case: dict, source: str, settings: dict, timings: dict):
 
 
 def execute(
-    case: dict, source: str, options: dict, progress=None
+    case: dict, source: str, options: dict, progress=None, store_url=None
 ) -> tuple[RunRecord, dict[str, Any]]:
     """Run the Monte-Carlo and the design aid; build the "robust" record."""
     from pydantic import ValidationError
@@ -106,6 +111,12 @@ def execute(
     from workbench.spinweb.design.validation import requirements_until
 
     settings = checked_options(options, OPTIONS, "robust")
+    if not 1 <= settings["samples"] <= MAX_SAMPLES:
+        raise InputError(
+            "robust options.samples",
+            f"must be from 1 to {MAX_SAMPLES} (got {settings['samples']})",
+            "give fewer samples",
+        )
     try:
         robust_options = RobustnessOptions(
             samples=settings["samples"], seed=settings["seed"], **settings["robustness"]
@@ -116,7 +127,7 @@ def execute(
     target = TARGET_PROBABILITY if settings["target"] is None else float(settings["target"])
     if not 0 < target <= 1:
         raise InputError("robust options.target", f"must be in (0, 1] (got {target:g})")
-    law, reference = _law_and_reference(case, source, settings, timings)
+    law, reference = _law_and_reference(case, source, settings, timings, store_url)
     requirements = requirements_until(case, reference.final_time)
     started = time.perf_counter()
     report = run_robustness(

@@ -1,6 +1,8 @@
 """The solve job: an optimal-control case (a web OCP case or a generic/benchmark case file).
 
-Options: ``solver`` (NLP backend), ``mesh_tol`` (mesh tolerance, None = the case's), ``refine``.
+Options: ``solver`` (NLP backend), ``mesh_tol`` (mesh tolerance, None = the case's), ``refine``,
+``max_seconds`` (wall-clock budget, None = the case's or
+:data:`~workbench.limits.DEFAULT_SOLVE_SECONDS`; a solve past it ends ``not_converged``).
 A warm start passes ``previous=`` a neighbouring :class:`~workbench.ps.solution.Solution`.
 """
 
@@ -9,13 +11,15 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from workbench.errors import InputError
+from workbench.errors import InputError, input_error_from
 from workbench.store import RunRecord, to_record
 from workbench.store.keys import json_safe
 
 from .common import checked_options, scalar_metrics
 
-OPTIONS = {"solver": "ipopt", "mesh_tol": None, "refine": True}
+OPTIONS = {"solver": "ipopt", "mesh_tol": None, "refine": True, "max_seconds": None}
+#: The options that override the case's [solver] table, validated by its model (SolverSpec).
+SOLVER_OVERRIDES = ("mesh_tol", "max_seconds")
 METRICS = ("objective", "iterations", "solve_seconds", "setup_seconds", "max_defect")
 
 
@@ -36,12 +40,18 @@ def check_solver(name: str) -> None:
 
 
 def solve_options(loaded, settings: dict, verbose: bool):
+    from pydantic import ValidationError
+
+    from workbench.ocp.casefile import SolverSpec
     from workbench.ps.mesh_solve import SolveOptions
 
-    values = loaded.solver.options()
+    overrides = {k: settings[k] for k in SOLVER_OVERRIDES if settings[k] is not None}
+    try:
+        overrides = SolverSpec(**overrides).options()
+    except ValidationError as error:
+        raise input_error_from(error, "solve options", "give a finite number > 0") from None
+    values = {**loaded.solver.options(), **overrides}
     values.update(solver=settings["solver"], refine=bool(settings["refine"]), verbose=verbose)
-    if settings["mesh_tol"] is not None:
-        values["mesh_tol"] = float(settings["mesh_tol"])
     return SolveOptions(**values)
 
 

@@ -15,28 +15,33 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from workbench.errors import InputError, input_error_from
+from workbench.limits import MAX_NODES_PER_SEGMENT, MAX_SEGMENTS, MAX_TOTAL_NODES
 from workbench.mathns import NUMPY
+from workbench.numbers import Bound as BoundValue
+from workbench.numbers import infinity
 from workbench.ocp.model import Bound, Constraint, Mesh, Phase, PhaseTime, Problem, Variable
 from workbench.ocp.parse import parse_expression
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.solution import MeshIteration, Solution
 from workbench.ps.solve import solve
 
+#: A finite number, or an expression of the constants; a bound may also be ±inf (no bound).
 Number = float | str
+BoundNumber = BoundValue | str
 #: Case-file keys that were renamed, (table, old key) -> new key: an old key is a one-line error.
 RENAMED_KEYS = {("reference", "tolerance"): "reference_tol"}
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class IntervalSpec(_Strict):
-    lower: Number = -math.inf
-    upper: Number = math.inf
+    lower: BoundNumber = -math.inf
+    upper: BoundNumber = math.inf
 
 
 class TimeSpec(_Strict):
@@ -46,8 +51,8 @@ class TimeSpec(_Strict):
 
 
 class StateSpec(_Strict):
-    lower: Number = -math.inf
-    upper: Number = math.inf
+    lower: BoundNumber = -math.inf
+    upper: BoundNumber = math.inf
     initial: Number | IntervalSpec | None = None
     final: Number | IntervalSpec | None = None
     guess: Number | tuple[Number, Number] | None = None
@@ -55,16 +60,16 @@ class StateSpec(_Strict):
 
 
 class ControlSpec(_Strict):
-    lower: Number = -math.inf
-    upper: Number = math.inf
+    lower: BoundNumber = -math.inf
+    upper: BoundNumber = math.inf
     guess: Number | None = None
     scale: Number | None = None
 
 
 class ConstraintSpec(_Strict):
     expr: str
-    lower: Number | None = None
-    upper: Number | None = None
+    lower: BoundNumber | None = None
+    upper: BoundNumber | None = None
     name: str | None = None
 
 
@@ -72,8 +77,8 @@ class PhaseSpec(_Strict):
     name: str
     initial_time: Number | TimeSpec
     final_time: Number | TimeSpec
-    segments: int = Field(4, ge=1)
-    nodes: int = Field(10, ge=2)
+    segments: int = Field(4, ge=1, le=MAX_SEGMENTS)
+    nodes: int = Field(10, ge=2, le=MAX_NODES_PER_SEGMENT)
     lagrange: str | None = None
     guess: str = Field("linear", pattern="^(linear|simulate)$")
     states: dict[str, StateSpec]
@@ -116,9 +121,11 @@ class SolverSpec(_Strict):
     mesh_tol: float | None = Field(None, gt=0)
     objective_tol: float | None = Field(None, gt=0)
     nlp_tol: float | None = Field(None, gt=0)
-    max_mesh_iterations: int | None = Field(None, ge=1)
-    max_segments: int | None = Field(None, ge=1)
-    max_nodes: int | None = Field(None, ge=2)
+    max_mesh_iterations: int | None = Field(None, ge=1, le=100)
+    max_segments: int | None = Field(None, ge=1, le=MAX_TOTAL_NODES)
+    max_nodes: int | None = Field(None, ge=2, le=MAX_TOTAL_NODES)
+    #: Wall-clock budget of a solve [s]; the CLI's --max-seconds overrides it.
+    max_seconds: float | None = Field(None, gt=0)
     refine: bool | None = None
     #: Passed to the backend as is, e.g. ``{ hessian_approximation = "limited-memory" }`` for sqp.
     backend_options: dict[str, str | bool | int | float] | None = None
@@ -129,7 +136,7 @@ class SolverSpec(_Strict):
 
 
 class CaseSpec(_Strict):
-    name: str
+    name: str = Field(max_length=200)
     description: str | None = None
     constants: dict[str, Number] = {}
     parameters: dict[str, ControlSpec] = {}
@@ -139,6 +146,16 @@ class CaseSpec(_Strict):
     linkage: list[LinkageSpec] = []
     reference: ReferenceSpec | None = None
     solver: SolverSpec = SolverSpec()
+
+    @model_validator(mode="after")
+    def _mesh_size(self) -> CaseSpec:
+        total = sum(phase.segments * phase.nodes for phase in self.phase)
+        if total > MAX_TOTAL_NODES:
+            raise ValueError(
+                f"phase: the initial mesh has {total} nodes (segments x nodes over the phases), "
+                f"above the limit of {MAX_TOTAL_NODES}; use fewer segments or nodes"
+            )
+        return self
 
 
 class _Builder:
@@ -153,11 +170,14 @@ class _Builder:
         return f"{self.source}: {field}"
 
     def number(
-        self, value: Number | None, field: str, default: float | None = None
+        self, value: Number | None, field: str, default: float | None = None, bound: bool = False
     ) -> float | None:
-        """A number, or an expression of the constants evaluated to one."""
+        """A number, or an expression of the constants evaluated to one; a ``bound`` may be
+        ±inf (no bound), any other number must be finite."""
         if value is None:
             return default
+        if bound and infinity(value) is not None:
+            return infinity(value)
         if isinstance(value, str):
             expr = parse_expression(
                 value, where=self.where(field), names=set(self.constants) | {"pi"}
@@ -166,6 +186,8 @@ class _Builder:
         value = float(value)
         if math.isnan(value):
             raise InputError(self.where(field), "is NaN", "give a number")
+        if math.isinf(value) and not bound:
+            raise InputError(self.where(field), f"must be finite (got {value})", "give a number")
         return value
 
     def build(self) -> Problem:
@@ -220,8 +242,8 @@ class _Builder:
         )
 
     def constraint(self, expr, item: ConstraintSpec, field: str):
-        lower = self.number(item.lower, f"{field}.lower")
-        upper = self.number(item.upper, f"{field}.upper")
+        lower = self.number(item.lower, f"{field}.lower", bound=True)
+        upper = self.number(item.upper, f"{field}.upper", bound=True)
         if lower is None and upper is None:
             lower = upper = 0.0
         bound = Bound(-math.inf if lower is None else lower, math.inf if upper is None else upper)
@@ -233,8 +255,8 @@ class _Builder:
             return None
         if isinstance(value, IntervalSpec):
             return Bound(
-                self.number(value.lower, f"{field}.lower"),
-                self.number(value.upper, f"{field}.upper"),
+                self.number(value.lower, f"{field}.lower", bound=True),
+                self.number(value.upper, f"{field}.upper", bound=True),
             )
         fixed = self.number(value, field)
         return Bound(fixed, fixed)
@@ -251,7 +273,8 @@ class _Builder:
         variable = Variable(
             name,
             Bound(
-                self.number(spec.lower, f"{field}.lower"), self.number(spec.upper, f"{field}.upper")
+                self.number(spec.lower, f"{field}.lower", bound=True),
+                self.number(spec.upper, f"{field}.upper", bound=True),
             ),
             guess=guess,
             scale=self.number(spec.scale, f"{field}.scale"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -10,6 +11,7 @@ import numpy as np
 
 from solvers import DEFAULT_BACKEND, NLPOptions, get_backend
 from workbench.errors import InputError
+from workbench.limits import DEFAULT_SOLVE_SECONDS, MAX_NLP_BYTES, MAX_TOTAL_NODES
 from workbench.ocp.model import Mesh, Problem
 from workbench.ps.decode import decode_phase
 from workbench.ps.guess import initial_values, phase_guesses
@@ -24,7 +26,9 @@ class SolveOptions:
     ``max_iterations``, ``verbose``, ``backend_options``), guess, refinement and its limits.
 
     ``mesh_tol`` is the refinement's tolerance on the scaled re-integration error; ``nlp_tol``
-    the backend's convergence tolerance.  Out-of-range values raise a one-line InputError.
+    the backend's convergence tolerance; ``max_seconds`` the wall-clock budget of the whole
+    solve (every mesh pass), after which it ends ``not_converged``.  Out-of-range values raise a
+    one-line InputError.
     """
 
     solver: str = DEFAULT_BACKEND
@@ -42,18 +46,27 @@ class SolveOptions:
     max_nodes: int = 3000
     min_degree: int = 3
     max_degree: int = 14
+    max_seconds: float = DEFAULT_SOLVE_SECONDS
     #: Passed to the backend as is (IPOPT options for ``ipopt``, sqpmethod options for ``sqp``).
     backend_options: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         positive = ("nlp_tol", "mesh_tol", "objective_tol", "max_iterations")
-        positive += ("max_mesh_iterations", "max_segments", "max_nodes")
+        positive += ("max_mesh_iterations", "max_segments", "max_nodes", "max_seconds")
         for name in positive:
             value = getattr(self, name)
-            if value is not None and not value > 0:
+            if value is not None and not (value > 0 and math.isfinite(value)):
                 raise InputError(
-                    f"SolveOptions.{name}", f"must be positive (got {value!r})", "give a number > 0"
+                    f"SolveOptions.{name}",
+                    f"must be positive and finite (got {value!r})",
+                    "give a number > 0",
                 )
+        if self.max_nodes > MAX_TOTAL_NODES:
+            raise InputError(
+                "SolveOptions.max_nodes",
+                f"{self.max_nodes} is above the limit of {MAX_TOTAL_NODES} nodes",
+                f"give at most {MAX_TOTAL_NODES}",
+            )
         if not 1 <= self.min_degree <= self.max_degree:
             raise InputError(
                 "SolveOptions.min_degree",
@@ -62,18 +75,68 @@ class SolveOptions:
             )
 
 
+#: Estimated bytes per Jacobian nonzero of the NLP: the CasADi expression graph, its derivatives,
+#: IPOPT's copies and the MUMPS factors (measured on the brachistochrone at 50 x 20 and 100 x 50
+#: nodes: 320-520 bytes per nonzero of peak resident memory; twice that for the factor fill of a
+#: converging run).
+BYTES_PER_NONZERO = 1000
+
+
+def nlp_size(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -> tuple[int, int]:
+    """(variables, Jacobian nonzeros) of the NLP of ``problem`` on ``meshes``, estimated from
+    the mesh alone (nothing is built): each LGL segment couples all its nodes."""
+    meshes = dict(meshes or {})
+    variables = len(problem.parameters)
+    nonzeros = 0
+    for phase in problem.phases:
+        mesh = meshes.get(phase.name, phase.mesh)
+        states, controls = len(phase.states), len(phase.controls)
+        width = states + controls + 2 + len(problem.parameters)
+        variables += mesh.total_nodes * (states + controls) + 2
+        for degree in mesh.degrees:
+            nonzeros += degree * states * (degree + 1 + width)
+        nonzeros += mesh.total_nodes * len(phase.path) * width
+    return variables, nonzeros
+
+
+def check_nlp_size(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -> None:
+    """InputError when the NLP would exceed :data:`~workbench.limits.MAX_NLP_BYTES` or its mesh
+    :data:`~workbench.limits.MAX_TOTAL_NODES` nodes, checked before anything is built."""
+    meshes = dict(meshes or {})
+    nodes = sum(meshes.get(p.name, p.mesh).total_nodes for p in problem.phases)
+    if nodes > MAX_TOTAL_NODES:
+        raise InputError(
+            "mesh",
+            f"{nodes} nodes, above the limit of {MAX_TOTAL_NODES}",
+            "use fewer segments or nodes per segment",
+        )
+    variables, nonzeros = nlp_size(problem, meshes)
+    estimate = nonzeros * BYTES_PER_NONZERO
+    if estimate > MAX_NLP_BYTES:
+        raise InputError(
+            "mesh",
+            f"the NLP ({variables} variables, {nonzeros} Jacobian nonzeros) needs about "
+            f"{estimate / 2**30:.1f} GiB, above the limit of {MAX_NLP_BYTES / 2**30:.0f} GiB",
+            "use fewer or smaller segments",
+        )
+
+
 def solve_on_mesh(
     problem: Problem,
     options: SolveOptions,
     meshes: Mapping[str, Mesh] | None = None,
     previous: Solution | None = None,
     check: bool = True,
+    max_seconds: float | None = None,
 ) -> Solution:
     """One NLP solve on the given meshes (the problem's own by default).
 
     ``check`` re-integrates the result to fill ``max_defect`` (refinement does it once, at the end).
+    ``max_seconds`` is the time left for the NLP (default ``options.max_seconds``).
     """
+    max_seconds = options.max_seconds if max_seconds is None else max_seconds
     start = time.perf_counter()
+    check_nlp_size(problem, meshes)
     tr = Transcription(problem, meshes)
     guesses = phase_guesses(problem, options.guess, previous)
     values0 = initial_values(tr, guesses, previous.parameters if previous else None)
@@ -82,6 +145,7 @@ def solve_on_mesh(
     reason = backend.unavailable_reason()
     nlp = tr.nlp(values0)
     nlp_options = NLPOptions(
+        max_seconds=max_seconds,
         nlp_tol=options.nlp_tol,
         max_iterations=options.max_iterations,
         verbose=options.verbose,

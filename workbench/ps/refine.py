@@ -22,6 +22,7 @@ tenth of the tolerance (or one degree higher everywhere).  Otherwise the status 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import pairwise
@@ -235,6 +236,14 @@ def mesh_limit_message(
     )
 
 
+def budget_message(options: SolveOptions, passes: int) -> str:
+    """Why a solve stopped at its time budget (``max_seconds``, the CLI's --max-seconds)."""
+    return (
+        f"time budget of {options.max_seconds:g} s (max_seconds, --max-seconds) spent "
+        f"after {passes} mesh passes; raise it or solve a smaller mesh"
+    )
+
+
 def _record(index: int, solution: Solution, max_error: float) -> MeshIteration:
     return MeshIteration(
         iteration=index,
@@ -297,12 +306,21 @@ def refine(
     last_errors: dict[str, tuple[Mesh, np.ndarray]] = {}
     solution = previous
     outcome = ("not_converged", f"mesh not converged after {options.max_mesh_iterations} passes")
+    deadline = time.monotonic() + options.max_seconds
     for index in range(options.max_mesh_iterations):
-        solution = solve_on_mesh(problem, options, meshes, previous=solution, check=False)
+        left = deadline - time.monotonic()
+        if left <= 0 and solution is not None and solution is not previous:
+            outcome = ("not_converged", budget_message(options, index))
+            break
+        solution = solve_on_mesh(
+            problem, options, meshes, previous=solution, check=False, max_seconds=max(left, 1e-3)
+        )
         totals.add(solution)
         if not solution.success:
             history.append(_record(index, solution, math.nan))
             outcome = (solution.status, f"{solution.message} (mesh pass {index})")
+            if time.monotonic() >= deadline:
+                outcome = ("not_converged", budget_message(options, index + 1))
             break
         found = PassErrors.of(problem, solution)
         max_error = found.max_error

@@ -7,18 +7,20 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from workbench.numbers import Bound
+
 
 class SimulationOptions(BaseModel):
     """How to integrate; the caps make a blow-up end as status "diverged", never a hang."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     t_start: float = Field(0.0, description="start time [s]")
     t_end: float = Field(300.0, description="end time [s]")
     method: Literal["DOP853", "RK45", "Radau", "BDF", "LSODA"] = "DOP853"
     rtol: float = Field(1e-9, gt=0, lt=1)
     atol: float = Field(1e-9, gt=0)
-    max_step: float = Field(math.inf, gt=0, description="largest solver step [s]")
+    max_step: Bound = Field(math.inf, gt=0, description="largest solver step [s] (inf: none)")
     max_rhs_evaluations: int = Field(3_000_000, gt=0, description="cap on model evaluations")
     max_wall_seconds: float = Field(60.0, gt=0, description="cap on wall-clock time [s]")
     max_events: int = Field(10_000, gt=0, description="cap on regime switches (chattering)")

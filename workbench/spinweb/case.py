@@ -142,6 +142,18 @@ def case_data(
     return apply_overrides(data, law_name, settings)
 
 
+def refuse_file_references(data: Mapping[str, Any], source: str) -> None:
+    """InputError when the case names a file on this machine (a tabulated law's ``[law] file``):
+    for cases that come from the dashboard, where no user input may name a server-side path."""
+    law = data.get("law")
+    if isinstance(law, Mapping) and "file" in law:
+        raise InputError(
+            f"{source}: [law].file",
+            "a case given to the dashboard cannot name a file on the server",
+            "give the table as times = [...] and torques = [...]",
+        )
+
+
 def load_case(
     case: str | Path | Mapping[str, Any],
     source: str | None = None,
@@ -149,17 +161,21 @@ def load_case(
     law_name: str | None = None,
     settings: Mapping[str, Any] | None = None,
     kinds: tuple[str, ...] = KINDS,
+    files: bool = True,
 ) -> Case:
     """Load a case file (or parsed case data) of one of ``kinds``, overrides applied.
 
     ``source`` names the case in messages (default: the path, or "case"); relative paths in
-    the case resolve against ``base`` (default: the file's folder, or the working directory).
+    the case resolve against ``base`` (default: the file's folder, or the working directory);
+    ``files=False`` refuses a case that names a file (:func:`refuse_file_references`).
     """
     if not isinstance(case, Mapping):
         source = source or str(case)
         base = base or Path(case).parent
     source = source or "case"
     data = case_data(case, law_name, settings)
+    if not files:
+        refuse_file_references(data, source)
     kind = case_kind(data)
     if kind not in kinds:
         raise InputError(

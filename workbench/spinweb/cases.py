@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from workbench.errors import InputError, input_error_from
 from workbench.laws import LAWS, FeedbackLaw, law_from_table
@@ -48,7 +48,7 @@ SECTIONS = ("case", "model", "parameters", "initial", "law", "simulation", "requ
 class ModelSection(BaseModel):
     """The ``[model]`` table."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     kind: Literal["hub-coiled", "spool-coiled"] = "hub-coiled"
     pattern: str = "star"
@@ -58,7 +58,7 @@ class ModelSection(BaseModel):
 class InitialSection(BaseModel):
     """The ``[initial]`` table."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     alpha_dot: float | None = None
     omega: float | None = None
@@ -67,7 +67,7 @@ class InitialSection(BaseModel):
 class CaseSection(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    name: str = ""
+    name: str = Field("", max_length=200)
     description: str = ""
 
 

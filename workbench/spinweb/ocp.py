@@ -19,9 +19,10 @@ from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from workbench.laws import make_law
+from workbench.limits import MAX_NODES_PER_SEGMENT, MAX_SEGMENTS, MAX_TOTAL_NODES
 from workbench.mathns import MathNamespace
 from workbench.ocp.expr import Symbol
 from workbench.ocp.model import Mesh, PhaseTime, Problem
@@ -40,11 +41,24 @@ COIL_OFF, STRAIGHT = "coil-off", "straight"
 class PhaseMesh(BaseModel):
     """Initial mesh of a phase: segments whose widths grow geometrically by ``grading``."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    segments: int = Field(12, ge=1)
-    nodes: int = Field(8, ge=3)
-    grading: float = Field(1.0, gt=0)
+    segments: int = Field(12, ge=1, le=MAX_SEGMENTS)
+    nodes: int = Field(8, ge=3, le=MAX_NODES_PER_SEGMENT)
+    grading: float = Field(1.0, gt=0, le=100)
+
+    @property
+    def total_nodes(self) -> int:
+        return self.segments * (self.nodes - 1) + 1
+
+    @model_validator(mode="after")
+    def _size(self) -> PhaseMesh:
+        if self.total_nodes > MAX_TOTAL_NODES:
+            raise ValueError(
+                f"the mesh has {self.total_nodes} nodes (segments x (nodes - 1) + 1), above the "
+                f"limit of {MAX_TOTAL_NODES}; use fewer segments or nodes"
+            )
+        return self
 
     def mesh(self) -> Mesh:
         widths = self.grading ** np.arange(self.segments)
@@ -56,7 +70,7 @@ class PhaseMesh(BaseModel):
 class OCPSection(BaseModel):
     """The ``[ocp]`` table of a web optimal-control case file."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     cost: Literal["torque", "torque-and-rate"] = "torque"
     rate_weight: float = Field(0.0, ge=0, description="w of the case-3 cost [N² m² s² / rad²]")
@@ -68,6 +82,20 @@ class OCPSection(BaseModel):
     straight_mesh: PhaseMesh = PhaseMesh(segments=24, nodes=8, grading=1.0)
     guess_law: str = "mk-modified"
     guess_torque_max: float = Field(20e3, gt=0)
+
+    @model_validator(mode="after")
+    def _mesh_size(self) -> OCPSection:
+        check_total_nodes(self.coil_off_mesh.total_nodes + self.straight_mesh.total_nodes)
+        return self
+
+
+def check_total_nodes(total: int) -> None:
+    """ValueError (pydantic's) when an initial web mesh has more than MAX_TOTAL_NODES nodes."""
+    if total > MAX_TOTAL_NODES:
+        raise ValueError(
+            f"coil_off_mesh: the initial meshes have {total} nodes, above the limit of "
+            f"{MAX_TOTAL_NODES}; use fewer segments or nodes"
+        )
 
 
 def _vector_field(rhs: Callable, p: ModelConstants) -> Callable:

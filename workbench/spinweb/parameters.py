@@ -28,7 +28,7 @@ SOURCES = ("thesis", "assumption")
 class WebParameters(BaseModel):
     """Physical data of the hub, web and start of the deployment (SI units)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     pattern: str = Field("star", description="folding pattern name (workbench.spinweb.patterns)")
     side_length: float = Field(100.0, gt=0, description="S, side of the square web [m] (thesis)")

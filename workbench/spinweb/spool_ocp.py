@@ -44,7 +44,7 @@ DEPLOY = "deploy"
 class SpoolGuessLaw(BaseModel):
     """The spool-hedgepeth law that simulates the first guess (its parameters, SI units)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     torque_max: float = Field(1000.0, ge=0)
     release_time: float = Field(60.0, gt=0)
@@ -56,7 +56,7 @@ class SpoolGuessLaw(BaseModel):
 class SpoolOCPSection(BaseModel):
     """The ``[ocp]`` table of a spool optimal-control case file."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     tension_bound: float = Field(2e4, gt=0, description="nN_max [N]")
     phi_bound: float = Field(1.5, gt=0, description="|φ| bound keeping the NLP bounded [rad]")

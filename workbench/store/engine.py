@@ -9,7 +9,9 @@ failing on a lock upgrade; ``synchronous=FULL`` makes each committed run survive
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
+from typing import Any
 
 from alembic import command
 from alembic.config import Config
@@ -114,6 +116,21 @@ def make_url_text(url: str) -> str:
         return make_url(url).render_as_string(hide_password=True)
     except ArgumentError:
         return url
+
+
+#: ``scheme://user:PASSWORD@host``: the password part of a URL.
+_PASSWORD = re.compile(r"([A-Za-z][A-Za-z0-9+.-]*://[^:/@\s]*:)([^@\s]+)(@)")
+
+
+def mask_passwords(value: Any) -> Any:
+    """``value`` (text or JSON data) with the password of every URL in it shown as ``***``."""
+    if isinstance(value, str):
+        return _PASSWORD.sub(r"\1***\3", value)
+    if isinstance(value, dict):
+        return {key: mask_passwords(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [mask_passwords(item) for item in value]
+    return value
 
 
 def first_line(error: BaseException | None) -> str:

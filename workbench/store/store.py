@@ -20,7 +20,7 @@ from sqlalchemy.exc import DBAPIError
 
 from workbench.errors import InputError, StoreError
 
-from .engine import READ_ONLY, connect_engine, first_line, make_url_text
+from .engine import READ_ONLY, connect_engine, first_line, make_url_text, mask_passwords
 from .frames import FORMAT, frame_to_parquet, parquet_to_frame
 from .keys import content_hash, json_safe, run_key, software_version
 from .record import RUN_KINDS, RunRecord
@@ -80,10 +80,10 @@ class Store:
             "key": key,
             "kind": record.kind,
             "status": record.status,
-            "message": record.message,
+            "message": mask_passwords(record.message),
             "case_name": record.case_name,
             "case_hash": case_hash,
-            "options": json_safe(record.options),
+            "options": mask_passwords(json_safe(record.options)),
             "payload": json_safe(record.payload),
             "timings": json_safe(record.timings),
             "software_version": version_text,
@@ -162,9 +162,9 @@ class Store:
             kind=run.kind,
             case_name=run.case_name,
             case=case,
-            options=run.options,
+            options=mask_passwords(run.options),
             status=run.status,
-            message=run.message,
+            message=mask_passwords(run.message),
             metrics={name: math.nan if value is None else value for name, value in metrics},
             payload=run.payload,
             trajectories={name: parquet_to_frame(data) for name, data in frames},
@@ -225,6 +225,7 @@ class Store:
                     )
                 ).all()
         frame = pd.DataFrame([tuple(row) for row in runs], columns=list(QUERY_COLUMNS))
+        frame["message"] = frame["message"].map(mask_passwords)
         frame["created"] = pd.to_datetime(frame["created"].map(_utc), utc=True)
         if metrics:
             table = pd.DataFrame(metrics, columns=["run_id", "name", "value"])

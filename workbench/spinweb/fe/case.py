@@ -15,7 +15,8 @@ from typing import Any, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from workbench.errors import input_error_from
+from workbench.errors import InputError, input_error_from
+from workbench.limits import MAX_FE_NODES, MAX_FE_SNAPSHOT_NODES
 from workbench.spinweb.cases import PhysicsCase, apply_overrides, physics_case
 from workbench.spinweb.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
@@ -30,7 +31,7 @@ CORNERS = 4
 class FESection(BaseModel):
     """The ``[fe]`` table (docs/references.md §6 defaults)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     mesh_width: float = Field(2.5, gt=0, description="Δ, model mesh width [m]")
     youngs_modulus: float = Field(YOUNGS_MODULUS, gt=0, description="E_ca [Pa]")
@@ -44,7 +45,7 @@ class FESection(BaseModel):
     damping_beta: float = Field(0.0, ge=0, description="stiffness damping β [s]; 0 = off")
     t_end: float = Field(100.0, gt=0, description="simulated time [s]")
     history_every: int = Field(50, ge=1, description="steps between history rows")
-    snapshots: int = Field(200, ge=2, description="node snapshots kept for the animation")
+    snapshots: int = Field(200, ge=2, le=5000, description="node snapshots kept for the animation")
     compare: bool = Field(True, description="also run the analytical model")
 
 
@@ -119,4 +120,29 @@ def overridden_fe_data(
 def fe_case(data: Mapping[str, Any], base: Path | None = None) -> FECase:
     """The FE case of a case dict; relative paths in it resolve against ``base``."""
     physics = physics_case({k: v for k, v in data.items() if k != "fe"}, base)
-    return FECase(name=physics.name, physics=physics, fe=fe_section(data.get("fe", {})))
+    fe = fe_section(data.get("fe", {}))
+    check_fe_size(physics.parameters.side_length, fe)
+    return FECase(name=physics.name, physics=physics, fe=fe)
+
+
+def check_fe_size(side_length: float, fe: FESection) -> None:
+    """InputError when the square net of ``side_length`` at ``fe.mesh_width`` has more than
+    MAX_FE_NODES nodes, or its snapshots more than MAX_FE_SNAPSHOT_NODES node states (checked
+    before the net is built)."""
+    per_side = side_length / fe.mesh_width + 1
+    nodes = per_side * per_side
+    if nodes > MAX_FE_NODES:
+        finest = side_length / (MAX_FE_NODES**0.5 - 1)
+        raise InputError(
+            "[fe].mesh_width",
+            f"{fe.mesh_width:g} m on a {side_length:g} m web gives {nodes:.0f} nodes, above the "
+            f"limit of {MAX_FE_NODES}",
+            f"use mesh_width >= {finest:.3g} m",
+        )
+    if nodes * fe.snapshots > MAX_FE_SNAPSHOT_NODES:
+        raise InputError(
+            "[fe].snapshots",
+            f"{fe.snapshots} snapshots of {nodes:.0f} nodes are above the limit of "
+            f"{MAX_FE_SNAPSHOT_NODES} node states",
+            f"keep at most {int(MAX_FE_SNAPSHOT_NODES // nodes)} snapshots",
+        )
