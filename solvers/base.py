@@ -11,13 +11,13 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pandas as pd
 
 from solvers.algebra import Walk
-from workbench.results import SolveStatus
+from workbench.results import SolveStatus, StatusResult, summary_of
 
 #: Result statuses shared by all backends (``workbench.results.SolveStatus``).
 STATUSES = ("optimal", "infeasible", "not_converged", "error")
@@ -62,7 +62,7 @@ class NLPOptions:
 
 
 @dataclass
-class NLPResult:
+class NLPResult(StatusResult):
     """What a backend returns: status, objective, primal and dual values, counters, timings."""
 
     backend: str
@@ -76,24 +76,15 @@ class NLPResult:
     lam_g: np.ndarray
     lam_z: np.ndarray
 
-    @property
-    def success(self) -> bool:
-        return self.status == "optimal"
+    success_status: ClassVar[str] = "optimal"
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per decision variable: its value and its bound multiplier."""
         return pd.DataFrame({"z": self.z, "lam_z": self.lam_z})
 
     def summary(self) -> dict[str, Any]:
-        return {
-            "backend": self.backend,
-            "status": self.status,
-            "message": self.message,
-            "objective": self.objective,
-            "iterations": self.iterations,
-            "setup_seconds": self.setup_seconds,
-            "solve_seconds": self.solve_seconds,
-        }
+        names = ("objective", "iterations", "setup_seconds", "solve_seconds")
+        return {"backend": self.backend, **summary_of(self, *names)}
 
 
 class Backend(ABC):

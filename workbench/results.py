@@ -15,7 +15,7 @@ Success rules, each kind's own:
 
 from __future__ import annotations
 
-from typing import Any, Literal, Protocol, runtime_checkable
+from typing import Any, ClassVar, Literal, Protocol, runtime_checkable
 
 import pandas as pd
 
@@ -57,3 +57,26 @@ class Result(Protocol):
     def to_dataframe(self) -> pd.DataFrame: ...
 
     def summary(self) -> dict[str, Any]: ...
+
+
+class StatusResult:
+    """A result whose ``success`` is ``status == success_status`` (the kind's rule above)."""
+
+    success_status: ClassVar[str] = "ok"
+
+    @property
+    def success(self) -> bool:
+        return self.status == self.success_status
+
+
+class TableResult(StatusResult):
+    """A :class:`StatusResult` whose DataFrame is its ``table`` field."""
+
+    def to_dataframe(self) -> pd.DataFrame:
+        return self.table
+
+
+def summary_of(result: Result, *names: str) -> dict[str, Any]:
+    """``status``, ``message``, then the attributes ``names``: the start of a summary."""
+    head = {"status": result.status, "message": result.message}
+    return head | {name: getattr(result, name) for name in names}

@@ -21,7 +21,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from workbench.errors import InputError
 from workbench.jobs.registry import failed_record
-from workbench.results import TableStatus
+from workbench.results import StatusResult, TableStatus, summary_of
 from workbench.store import Store, StoreError
 from workbench.store.store import QUERY_COLUMNS
 
@@ -32,7 +32,7 @@ SCHEDULER_TIMEOUT = "5s"
 
 
 @dataclass
-class SweepReport:
+class SweepReport(StatusResult):
     """What a sweep did: per point its run id and status; counts of computed and reused."""
 
     name: str
@@ -45,20 +45,9 @@ class SweepReport:
     wall_seconds: float = 0.0
     compute_seconds: float = 0.0
 
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
     def summary(self) -> dict:
-        return {
-            "name": self.name,
-            "status": self.status,
-            "message": self.message,
-            "computed": self.computed,
-            "reused": self.reused,
-            "wall_seconds": self.wall_seconds,
-            "compute_seconds": self.compute_seconds,
-        }
+        names = ("computed", "reused", "wall_seconds", "compute_seconds")
+        return {"name": self.name, **summary_of(self, *names)}
 
     def to_dataframe(self, sweep: Sweep | None = None, store: Store | None = None) -> pd.DataFrame:
         """One row per point: (given the sweep) its values, status, run id and (given the store)

@@ -19,6 +19,7 @@ import copy
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
@@ -28,7 +29,7 @@ from workbench.ocp.expr import Expr, Symbol, final
 from workbench.ocp.model import Bound, Problem
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.solution import Solution
-from workbench.results import SolveStatus
+from workbench.results import SolveStatus, StatusResult
 
 #: A slack above this counts as a violated constraint (in the constrained quantity's units).
 VIOLATION_FLOOR = 1e-6
@@ -75,7 +76,7 @@ class SoftFinal:
 
 
 @dataclass
-class ElasticReport:
+class ElasticReport(StatusResult):
     """The elastic solve's outcome: each soft constraint with the slack it still needs."""
 
     status: SolveStatus
@@ -83,9 +84,7 @@ class ElasticReport:
     #: Why an infeasible elastic problem matters (what the hard constraints leave no room for).
     infeasible_hint: str = "the constraints left hard admit no solution"
 
-    @property
-    def success(self) -> bool:
-        return self.status == "optimal"
+    success_status: ClassVar[str] = "optimal"
 
     @property
     def violated(self) -> list[str]:

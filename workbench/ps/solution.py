@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
@@ -10,7 +11,7 @@ import pandas as pd
 from workbench.errors import InputError
 from workbench.ocp.model import Mesh
 from workbench.ps.lgl import lgl_rule
-from workbench.results import SolveStatus
+from workbench.results import SolveStatus, StatusResult, summary_of
 
 #: Relative slack for times at the ends of a phase (t0 + (tf - t0) * 1 may round past tf).
 ROUNDING = 1e-12
@@ -119,7 +120,7 @@ class MeshIteration:
 
 
 @dataclass
-class Solution:
+class Solution(StatusResult):
     """The result of solving a problem: status, objective, trajectories, evidence."""
 
     problem: str
@@ -140,9 +141,7 @@ class Solution:
     #: Why an unsolved case failed, one finding per line (e.g. an infeasibility diagnosis).
     diagnosis: list[str] = field(default_factory=list)
 
-    @property
-    def success(self) -> bool:
-        return self.status == "optimal"
+    success_status: ClassVar[str] = "optimal"
 
     def phase(self, name: str) -> PhaseSolution:
         """The phase called ``name``; KeyError naming the known phases otherwise."""
@@ -179,17 +178,10 @@ class Solution:
 
     def summary(self) -> dict:
         """The JSON-ready summary printed by ``workbench solve --json``."""
+        names = ("objective", "iterations", "solve_seconds", "setup_seconds", "max_defect")
         return {
             "problem": self.problem,
-            "status": self.status,
-            "message": self.message,
-            "objective": self.objective,
-            "iterations": self.iterations,
-            "solve_seconds": self.solve_seconds,
-            "setup_seconds": self.setup_seconds,
-            "max_defect": self.max_defect,
-            "backend": self.backend,
-            "parameters": self.parameters,
+            **summary_of(self, *names, "backend", "parameters"),
             "phases": [
                 {
                     "name": p.name,

@@ -19,7 +19,7 @@ import scipy.sparse.linalg as spla
 from numba import njit
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from workbench.results import ShellStatus
+from workbench.results import ShellStatus, StatusResult, summary_of
 from workbench.shells import bending
 from workbench.shells.elements import shell_element
 from workbench.shells.geometry import (
@@ -123,7 +123,7 @@ def load_vector(problem: ShellProblem, stacked: StackedMesh, area: np.ndarray) -
 
 
 @dataclass(frozen=True)
-class ShellSolution:
+class ShellSolution(StatusResult):
     """Result of one element on a batch of meshes (``.status`` "ok", "singular" or "failed").
 
     ``displacement`` is ``(M, n, 3)``; ``membrane_strain`` and ``curvature`` ``(M, E, 3)`` in each
@@ -143,17 +143,10 @@ class ShellSolution:
     assembly_seconds: float = 0.0
     solve_seconds: float = 0.0
 
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
     def summary(self) -> dict:
         finite = self.normalised[np.isfinite(self.normalised)]
         return {
-            "status": self.status,
-            "message": self.message,
-            "element": self.element,
-            "problem": self.problem,
+            **summary_of(self, "element", "problem"),
             "meshes": len(self.normalised),
             "normalised_mean": float(finite.mean()) if finite.size else float("nan"),
             "assembly_seconds": self.assembly_seconds,

@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
-from workbench.results import CourseStatus
+from workbench.results import CourseStatus, StatusResult, summary_of
 from workbench.shells.assembly import ShellBatch
 from workbench.shells.benchmarks import BENCHMARKS
 from workbench.shells.elements import ELEMENTS, shell_element
@@ -45,7 +45,7 @@ class CourseRecord:
 
 
 @dataclass
-class CourseResult:
+class CourseResult(StatusResult):
     """All records plus the work done: ``status`` "ok" unless some solve failed."""
 
     status: CourseStatus
@@ -56,17 +56,12 @@ class CourseResult:
     solve_seconds: float = 0.0
     wall_seconds: float = 0.0
 
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
     def to_dataframe(self) -> pd.DataFrame:
         return pd.DataFrame([asdict(r) for r in self.records])
 
     def summary(self) -> dict:
         return {
-            "status": self.status,
-            "message": self.message,
+            **summary_of(self),
             "records": len(self.records),
             "elements_assembled": self.elements_assembled,
             "assembly_rate": self.assembly_rate,

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.laws import FeedbackLaw
-from workbench.results import SimulationStatus
+from workbench.results import SimulationStatus, summary_of
 
 from .hybrid import HybridModel
 from .lane_torque import Feedback
@@ -41,8 +41,7 @@ class BatchResult:
     def summary(self) -> dict[str, Any]:
         counts = self.table["status"].value_counts().to_dict()
         return {
-            "status": self.status,
-            "message": self.message,
+            **summary_of(self),
             "runs": len(self.table),
             "steps": self.steps,
             "statuses": {str(name): int(count) for name, count in counts.items()},

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
-from workbench.results import TableStatus
+from workbench.results import TableResult, TableStatus, summary_of
 from workbench.sim.options import SimulationOptions
 from workbench.sim.progress import progress_bar
 from workbench.sim.result import SimulationResult
@@ -27,26 +27,15 @@ from .parameters import WebParameters
 
 
 @dataclass
-class RequirementCurve:
+class RequirementCurve(TableResult):
     """Rows: omega_0, deployment_time, torque_max (least M̂), torque_peak, power_peak, status."""
 
     status: TableStatus
     message: str
     table: pd.DataFrame
 
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
-    def to_dataframe(self) -> pd.DataFrame:
-        return self.table
-
     def summary(self) -> dict:
-        return {
-            "status": self.status,
-            "message": self.message,
-            "rows": self.table.to_dict(orient="records"),
-        }
+        return {**summary_of(self), "rows": self.table.to_dict(orient="records")}
 
     def figure(self):
         """Plotly figure: least M̂ and peak torque, and peak power, against deployment time."""

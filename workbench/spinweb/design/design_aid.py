@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.laws import FeedbackLaw
-from workbench.results import AdviceStatus
+from workbench.results import AdviceStatus, TableResult, summary_of
 
 from .reference import ReferenceTrajectory
 from .robustness import TARGET_PROBABILITY, RobustnessReport
@@ -28,7 +28,7 @@ from .validation import validate
 
 
 @dataclass
-class DesignAdvice:
+class DesignAdvice(TableResult):
     """The recommendation and the per-scale table behind it."""
 
     status: AdviceStatus
@@ -40,24 +40,10 @@ class DesignAdvice:
     target: float
     table: pd.DataFrame
 
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
-    def to_dataframe(self) -> pd.DataFrame:
-        return self.table
-
     def summary(self) -> dict:
-        return {
-            "status": self.status,
-            "message": self.message,
-            "torque_max_fit": self.torque_max_fit,
-            "torque_max_recommended": self.torque_max_recommended,
-            "least_robust_scale": self.least_robust_scale,
-            "safety_margin": self.safety_margin,
-            "target": self.target,
-            "scales": self.table.to_dict(orient="records"),
-        }
+        names = ("torque_max_fit", "torque_max_recommended", "least_robust_scale", "safety_margin")
+        scales = self.table.to_dict(orient="records")
+        return {**summary_of(self, *names, "target"), "scales": scales}
 
 
 def recommend_torque(

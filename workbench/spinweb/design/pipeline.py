@@ -14,13 +14,13 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import pandas as pd
 
 from workbench.errors import InputError
 from workbench.laws import innermost
-from workbench.results import FitOutcomeStatus
+from workbench.results import FitOutcomeStatus, StatusResult
 from workbench.spinweb.laws import SpoolHedgepethLaw
 from workbench.spinweb.requirements import Requirements
 from workbench.store import RunRecord, to_record
@@ -88,13 +88,15 @@ def nominal_reference(law, parameters, case_name: str = "") -> ReferenceTrajecto
 
 
 @dataclass
-class FitOutcome:
+class FitOutcome(StatusResult):
     """Mode-(a) fit, the final fit (the same for mode "curve") and its validation."""
 
     curve: FitResult
     final: FitResult
     validation: ValidationReport
     reference: ReferenceTrajectory
+
+    success_status: ClassVar[str] = "pass"
 
     @property
     def law(self):
@@ -107,10 +109,6 @@ class FitOutcome:
         if not self.final.success or not all(math.isfinite(v) for v in values):
             return "failed"
         return self.validation.status
-
-    @property
-    def success(self) -> bool:
-        return self.status == "pass"
 
     @property
     def message(self) -> str:

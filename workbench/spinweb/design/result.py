@@ -7,13 +7,13 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from workbench.results import FitStatus
+from workbench.results import FitStatus, StatusResult, summary_of
 
 from .sensitivity import cost_profile
 
 
 @dataclass
-class FitResult:
+class FitResult(StatusResult):
     """One fit of a law family to a reference trajectory.
 
     ``cost`` is the mode's own cost at the returned parameters, ``start_cost`` at the start;
@@ -36,28 +36,12 @@ class FitResult:
     sensitivity: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
-    @property
     def fit_error(self) -> float:
         return self.cost**0.5
 
     def summary(self) -> dict:
-        return {
-            "status": self.status,
-            "message": self.message,
-            "law": self.law,
-            "mode": self.mode,
-            "parameters": self.parameters,
-            "fixed": self.fixed,
-            "units": self.units,
-            "cost": self.cost,
-            "start_cost": self.start_cost,
-            "fit_error": self.fit_error,
-            "evaluations": self.evaluations,
-            "sensitivity": self.sensitivity,
-        }
+        names = ("law", "mode", "parameters", "fixed", "units", "cost", "start_cost", "fit_error")
+        return summary_of(self, *names, "evaluations", "sensitivity")
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per free parameter: value, unit, start value and its cost profile."""

@@ -28,6 +28,7 @@ import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
@@ -35,7 +36,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.errors import InputError
 from workbench.laws import FeedbackLaw
-from workbench.results import Verdict
+from workbench.results import TableResult, Verdict
 from workbench.sim.batch import stack_constants
 from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
 from workbench.spinweb.parameters import WebParameters
@@ -75,7 +76,7 @@ class RobustnessOptions(BaseModel):
 
 
 @dataclass
-class RobustnessReport:
+class RobustnessReport(TableResult):
     """Success rate with its 95 % CI, hub-reversal rate, margin curves and the per-run table."""
 
     status: Verdict
@@ -89,12 +90,7 @@ class RobustnessReport:
     margins: dict[str, list[dict[str, float]]]
     table: pd.DataFrame = field(repr=False)
 
-    @property
-    def success(self) -> bool:
-        return self.status == "pass"
-
-    def to_dataframe(self) -> pd.DataFrame:
-        return self.table
+    success_status: ClassVar[str] = "pass"
 
     def summary(self) -> dict:
         return {

@@ -18,12 +18,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pandas as pd
 
 from workbench.laws import FeedbackLaw
+from workbench.results import StatusResult, summary_of
 from workbench.sim.result import SimulationResult
 from workbench.spinweb.requirements import (
     Requirements,
@@ -43,7 +44,7 @@ TORQUE_END_SHARE = 0.01
 
 
 @dataclass
-class ValidationReport:
+class ValidationReport(StatusResult):
     """Metrics of one closed-loop run (``.metrics``: name -> float), its verdicts and the run.
 
     ``status`` is the verdict: "pass" or "fail"."""
@@ -54,9 +55,7 @@ class ValidationReport:
     run: SimulationResult
     verdicts: Verdicts
 
-    @property
-    def success(self) -> bool:
-        return self.status == "pass"
+    success_status: ClassVar[str] = "pass"
 
     @property
     def hub_reversed(self) -> bool:
@@ -66,12 +65,7 @@ class ValidationReport:
         return pd.DataFrame([self.metrics])
 
     def summary(self) -> dict[str, Any]:
-        return {
-            "status": self.status,
-            "message": self.message,
-            "metrics": self.metrics,
-            "verdicts": self.verdicts.summary(),
-        }
+        return {**summary_of(self, "metrics"), "verdicts": self.verdicts.summary()}
 
 
 def requirements_until(case: Mapping[str, Any], end: float) -> Requirements:

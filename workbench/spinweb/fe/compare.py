@@ -10,11 +10,12 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from workbench.results import StatusResult, summary_of
 from workbench.spinweb.fe.simulate import FEResult
 
 
 @dataclass
-class Comparison:
+class Comparison(StatusResult):
     """ω(t) and tip radius of both models on the analytical time axis, and their differences."""
 
     status: Literal["ok"]
@@ -24,21 +25,12 @@ class Comparison:
     max_omega_difference: float  # largest |Δω|/ω₀ over the arm deployment (or the whole run)
     max_tip_radius_difference: float  # largest |Δρ_tip| over the same span [m]
 
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
     def to_dataframe(self) -> pd.DataFrame:
         return self.frame.copy()
 
     def summary(self) -> dict[str, Any]:
-        return {
-            "status": self.status,
-            "message": self.message,
-            "arm_deployment_time": self.arm_deployment_time,
-            "max_omega_difference": self.max_omega_difference,
-            "max_tip_radius_difference": self.max_tip_radius_difference,
-        }
+        names = ("arm_deployment_time", "max_omega_difference", "max_tip_radius_difference")
+        return summary_of(self, *names)
 
 
 def analytical_tip_radius(frame: pd.DataFrame, hub_radius: float) -> np.ndarray:

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from rich.progress import Progress
 
-from workbench.results import FEStatus
+from workbench.results import FEStatus, StatusResult
 from workbench.spinweb.fe.kernel import (
     HISTORY_COLUMNS,
     STATUS_DIVERGED,
@@ -26,7 +26,7 @@ from workbench.spinweb.fe.torque_codes import CompiledLaw
 
 
 @dataclass
-class FEResult:
+class FEResult(StatusResult):
     """Outcome of one FE run: ``status`` is "ok" or "diverged", with a readable ``message``;
     ``figures`` are the summary figures (:func:`workbench.spinweb.fe.run.summarise`)."""
 
@@ -43,10 +43,6 @@ class FEResult:
     final_velocities: np.ndarray
     final_kind: np.ndarray
     figures: dict = field(default_factory=dict)
-
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
 
     def summary(self) -> dict:
         """The summary figures (what ``workbench fe --json`` prints)."""
