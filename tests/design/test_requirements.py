@@ -48,8 +48,16 @@ def trajectory(**changes) -> Trajectory:
         "torque": np.minimum(100.0 * t, 1000.0),
     }
     values["omega"][0] = 1.2566
+    deployed_at = changes.pop("deployed_at", None)
     values.update(changes)
-    return Trajectory(t, values["omega"], values["torque"], values["angle"], values["angle_rate"])
+    return Trajectory(
+        t,
+        values["omega"],
+        values["torque"],
+        values["angle"],
+        values["angle_rate"],
+        deployed_at=deployed_at,
+    )
 
 
 def shifted(name: str, values: np.ndarray, where: np.ndarray, target: float) -> np.ndarray:
@@ -67,7 +75,7 @@ def base():
 def test_the_base_trajectory_meets_every_requirement_with_its_known_margins(base):
     verdicts = evaluate(base, REQ)
     assert verdicts.status == "pass"
-    assert [item.name for item in verdicts.items] == list(REQUIREMENT_NAMES)
+    assert [item.name for item in verdicts.items] == list(REQUIREMENT_NAMES[:-1])
     assert verdicts["omega_min"].value == pytest.approx(0.2, abs=1e-9)
     assert verdicts["omega_min"].margin == pytest.approx(0.2 - math.pi / 20, abs=1e-9)
     assert verdicts["final_angle"].margin == pytest.approx(0.005, abs=1e-12)
@@ -116,6 +124,20 @@ def test_arms_straight_at_tf_just_inside_and_outside(base, name, field, limit, s
     item = evaluate(trajectory(**{field: changed}), REQ)[name]
     assert item.value == pytest.approx(limit * (1 - side * STEP), rel=1e-9)
     assert item.passed is (side > 0)
+
+
+@pytest.mark.parametrize("side", [-1, 1])
+def test_spool_arms_fully_out_just_before_and_after_t_f(side):
+    verdicts = evaluate(trajectory(deployed_at=REQ.final_time * (1 - side * STEP)), REQ)
+    item = verdicts["deployed"]
+    assert [i.name for i in verdicts.items] == list(REQUIREMENT_NAMES)
+    assert item.margin == pytest.approx(side * STEP * REQ.final_time, rel=1e-6)
+    assert item.passed is (side > 0) and verdicts.passed is (side > 0)
+
+
+def test_spool_arms_that_never_come_out_fail_deployed():
+    item = evaluate(trajectory(deployed_at=math.inf), REQ)["deployed"]
+    assert not item.passed and item.value == math.inf
 
 
 @pytest.mark.parametrize("side", [-1, 1])

@@ -28,13 +28,15 @@ from workbench.errors import InputError
 from workbench.results import Verdict
 
 from .parameters import WebParameters, web_parameters_from_table
+from .spool_locked import deployment_time
 
 #: A margin counts as met down to this share of the limit's scale: the accuracy of the LGL
 #: solutions (mesh tolerance 1e-6) and of the simulations.
 RESOLUTION = 1e-6
 
 
-#: Every requirement :func:`evaluate` can judge, in report order (the last two are optional).
+#: Every requirement :func:`evaluate` can judge, in report order (the last three are optional:
+#: the torque-rate and power bounds where given, "deployed" on spool runs).
 REQUIREMENT_NAMES = (
     "reaches_final_time",
     "omega_min",
@@ -47,6 +49,7 @@ REQUIREMENT_NAMES = (
     "torque_max",
     "torque_rate",
     "power",
+    "deployed",
 )
 
 
@@ -179,6 +182,8 @@ class Trajectory:
     angle: np.ndarray | None = None
     angle_rate: np.ndarray | None = None
     source: str = "simulation"
+    #: When spool arms were fully out (inf: never); None where not judged (hub-coiled, FE).
+    deployed_at: float | None = None
 
     def __post_init__(self) -> None:
         order = np.argsort(np.asarray(self.t, float), kind="stable")
@@ -196,10 +201,18 @@ class Trajectory:
 
 
 def trajectory_of_simulation(run) -> Trajectory:
-    """A :class:`~workbench.sim.result.SimulationResult` (hub-coiled α or spool φ)."""
-    angle = "alpha" if "alpha" in run.states else "phi"
+    """A :class:`~workbench.sim.result.SimulationResult` (hub-coiled α or spool φ, with the
+    time the spool arms were fully out)."""
+    spool = "phi" in run.states
+    angle = "phi" if spool else "alpha"
     return Trajectory(
-        run.t, run.omega, run.torque, run.states[angle], run.states[f"{angle}_dot"], "simulation"
+        run.t,
+        run.omega,
+        run.torque,
+        run.states[angle],
+        run.states[f"{angle}_dot"],
+        "simulation",
+        deployment_time(run) if spool else None,
     )
 
 
@@ -422,5 +435,8 @@ def evaluate(traj: Trajectory, req: Requirements) -> Verdicts:
     if req.power_max is not None:
         power = float(np.max(torque * omega))
         items.append(_judge("power", "M ω ≤ P_max", "W", power, req.power_max, True))
+    if traj.deployed_at is not None:
+        text, at = "spool arms fully out by t_f", traj.deployed_at
+        items.append(_judge("deployed", text, "s", at, req.final_time, True))
     unmeasured = [item.name for item in items if not item.measured]
     return Verdicts(items, traj.source, req, unmeasured)

@@ -26,6 +26,7 @@ from workbench.sim.options import SimulationOptions
 from workbench.sim.result import SimulationResult
 from workbench.sim.simulate import simulate
 from workbench.spinweb.models import MODELS
+from workbench.spinweb.spool_locked import continue_locked
 
 from .families import LawFamily
 from .least_squares import minimise
@@ -64,9 +65,12 @@ def closed_loop_run(
     t_end: float | None = None,
     rtol: float = 1e-9,
     max_step: float | None = None,
+    locked: bool = False,
 ) -> SimulationResult:
     """Simulate ``law`` on the reference's model and web from its first sample to ``t_end``
-    (``max_step`` default: a 500th of the reference's span)."""
+    (``max_step`` default: a 500th of the reference's span).  ``locked``: a spool run that is
+    fully deployed before ``t_end`` goes on with the spools locked (:mod:`~workbench.spinweb.
+    spool_locked`)."""
     x0, regime = start_state(reference)
     t_end = reference.final_time if t_end is None else t_end
     options = SimulationOptions(
@@ -77,8 +81,9 @@ def closed_loop_run(
         max_step=max_step or (reference.final_time - reference.t[0]) / 500,
         max_wall_seconds=30.0,
     )
-    model = MODELS[reference.model]
-    return simulate(model, reference.parameters.constants(), law, x0, regime, options)
+    model, constants = MODELS[reference.model], reference.parameters.constants()
+    run = simulate(model, constants, law, x0, regime, options)
+    return continue_locked(run, law, constants, options) if locked else run
 
 
 def closed_loop_residuals(
