@@ -117,3 +117,21 @@ def test_design_command_exits_1_on_fail_with_the_binding_in_json(tmp_path):
     assert all(v["pass"] for v in summary["verdicts"].values() if v["measured"])
     assert math.isfinite(summary["effort_ratio"]) and summary["effort_ratio"] > 1
     assert np.isclose(summary["parameters"]["omega_f"], 0.9425 * 0.99, rtol=2e-3)
+
+
+def test_the_fe_correction_ends_with_an_fe_run_that_passes(optimum, designs):
+    """The modified MK-law designed on the analytical model ends about 7 % low on the FE web
+    (fe-arms.toml, run to t_f = 200 s); the secant on the analytical final rate raises its set
+    point until the FE web ends within 1 % of ω_f (measured: 0.879, 0.916, 0.945 rad/s)."""
+    from workbench.spinweb.design.fe_correction import correct_on_fe
+
+    _, reference = optimum["web-case1"]
+    design = designs["web-case1", "mk-modified"]
+    correction = correct_on_fe(design, reference, CASES / "fe-arms.toml")
+    first, last = correction.runs[0], correction.runs[-1]
+    assert not first.verdicts.passed
+    assert first.omega_final < 0.95 * reference.parameters.omega_f
+    assert correction.passed, correction.message
+    assert abs(last.omega_final / reference.parameters.omega_f - 1) <= 0.01
+    assert correction.corrected.parameters["omega_f"] > design.parameters["omega_f"]
+    assert correction.summary()["analytical_parameters"] == design.parameters

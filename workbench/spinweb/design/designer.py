@@ -230,7 +230,7 @@ class Designer:
     def simulate(self, theta, rtol: float, max_step: float | None = None) -> SimulationResult:
         law = self.family.build(list(theta), self.reference)
         return closed_loop_run(
-            law, self.reference, t_end=self.req.final_time, rtol=rtol, max_step=max_step
+            law, self.reference, self.req.final_time, rtol, max_step, locked=True
         )
 
     def theta(self, solution: Solution) -> dict[str, float]:
@@ -360,6 +360,22 @@ class Designer:
         return result
 
 
+def make_designer(
+    law: str,
+    reference: ReferenceTrajectory,
+    req: Requirements,
+    options: DesignOptions | None = None,
+) -> Designer:
+    """The designer of ``law``: the closed-loop OCP for the MK-type families, the constrained
+    optimisation of simulations for the time-scheduled spool law (:mod:`.spool_design`, which
+    builds on this module)."""
+    if family(law).model == "spool-coiled":
+        from .spool_design import SpoolDesigner
+
+        return SpoolDesigner(law, reference, req, options)
+    return Designer(law, reference, req, options)
+
+
 def design_law(
     reference: ReferenceTrajectory,
     law: str,
@@ -368,4 +384,4 @@ def design_law(
     progress: Progress = None,
 ) -> DesignResult:
     """Design the family ``law`` on ``reference`` to ``req`` (module doc)."""
-    return Designer(law, reference, req, options).design(progress)
+    return make_designer(law, reference, req, options).design(progress)

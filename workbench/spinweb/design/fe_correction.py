@@ -3,11 +3,12 @@
 The designed law drives the FE web of an FE case (its folded web and mesh, the law replaced)
 to the requirements' t_f, and the FE history is judged against the same requirements (the arm
 angle is not in the FE history: those requirements stay with the analytical run).  Where the FE
-run fails, the FE-measured differences of the two models correct the analytical design: the
-design is redone with its target rate moved by the FE's final-rate shortfall
-ω_an(t_f) − ω_FE(t_f), its ω_min raised by the FE's extra dip and, where the FE run missed the
-final rate, its tolerance band halved (:func:`corrected_requirements`); the redesign runs on the
-FE web again, until the FE run passes or ``max_runs`` FE runs are spent.
+run fails, the design is redone on the analytical model aimed at a corrected final rate: a
+secant on x ↦ y(x), x the analytical closed loop's ω(t_f) and y the FE web's, solved for
+y = ω_f (the first step assumes slope 1, i.e. moves the target by the FE's shortfall).  The
+redesign's band is a quarter of the case's, so that x lands near its target, and its ω_min is
+raised by the FE's extra dip below the analytical one (:func:`corrected_requirements`).  The
+redesign runs on the FE web again, until the FE run passes or ``max_runs`` FE runs are spent.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from workbench.sim.result import SimulationResult
 from workbench.spinweb.case import case_data, load_case
 from workbench.spinweb.fe.run import run_case
 from workbench.spinweb.requirements import (
@@ -30,7 +32,7 @@ from workbench.spinweb.requirements import (
     trajectory_of_fe,
 )
 
-from .designer import Designer, DesignResult
+from .designer import DesignResult, make_designer
 from .families import family
 from .reference import ReferenceTrajectory
 
@@ -140,29 +142,48 @@ def fe_run(fe_case: Mapping[str, Any], result: DesignResult, req: Requirements) 
     return FERun(result.parameters, verdicts, float(omega[-1]), float(omega.min()), run.status)
 
 
-def corrected_requirements(
-    req: Requirements, analytical: DesignResult, measured: FERun, moved: Requirements
-) -> Requirements:
-    """The analytical requirements for the next design, from the last FE run.
+#: Band of the redesign's final rate, as a share of the case's: narrow, so that the analytical
+#: final rate lands close to the secant's target.
+REDESIGN_BAND = 0.25
+#: Largest move of the target final rate in one correction, as a share of ω_f.
+MAX_TARGET_STEP = 0.2
 
-    The FE web ends ω_an(t_f) − ω_FE(t_f) below the analytical model and dips lower by
-    min ω_an − min ω_FE: the target rate and ω_min move by those amounts from the case's own
-    (the model difference of the last law, not a sum over runs), and a final rate the FE web
-    missed halves the tolerance band, so the next design does not sit on the band's edge.
+
+def final_rate(run: SimulationResult, final_time: float) -> float:
+    """ω(t_f) of an analytical closed-loop run."""
+    keep = run.t <= final_time
+    return float(np.interp(final_time, run.t[keep], run.omega[keep]))
+
+
+def secant_target(omega_f: float, pairs: list[tuple[float, float]]) -> float:
+    """The analytical final rate x whose FE final rate y(x) should be ``omega_f``.
+
+    ``pairs``: (x, y) of the FE runs so far.  The secant through the last two; slope 1 for the
+    first step, or where the last two give no rising slope (a law that saturates).
     """
+    x, y = pairs[-1]
+    slope = 1.0
+    if len(pairs) > 1:
+        x_before, y_before = pairs[-2]
+        if abs(x - x_before) > 1e-9 * omega_f and (y - y_before) / (x - x_before) > 0.1:
+            slope = (y - y_before) / (x - x_before)
+    step = np.clip((omega_f - y) / slope, -MAX_TARGET_STEP * omega_f, MAX_TARGET_STEP * omega_f)
+    return float(x + step)
+
+
+def corrected_requirements(
+    req: Requirements, analytical: DesignResult, measured: FERun, target: float
+) -> Requirements:
+    """The analytical requirements for the next design: final rate ``target`` within a
+    quarter of the case's band, ω_min raised by the FE's extra dip min ω_an − min ω_FE."""
     run = analytical.run
     keep = run.t <= req.final_time
-    omega_an_final = float(np.interp(req.final_time, run.t[keep], run.omega[keep]))
-    shortfall = omega_an_final - measured.omega_final
     extra_dip = max(0.0, float(run.omega[keep].min()) - measured.omega_min)
-    tolerance = moved.final_omega_tolerance
-    if not measured.verdicts["final_omega"].passed:
-        tolerance *= 0.5
     return dataclasses.replace(
-        moved,
-        omega_f=req.omega_f + shortfall,
+        req,
+        omega_f=target,
         omega_min=req.omega_min + extra_dip,
-        final_omega_tolerance=tolerance,
+        final_omega_tolerance=REDESIGN_BAND * req.final_omega_tolerance,
     )
 
 
@@ -177,8 +198,9 @@ def correct_on_fe(
     there (module doc)."""
     req = design.verdicts.requirements
     fe_case = fe_case_dict(fe_case)
-    current, moved = design, req
+    current = design
     correction = FECorrection(design, design)
+    pairs: list[tuple[float, float]] = []
     for index in range(max_runs):
         if progress is not None:
             progress(index / max_runs, f"FE run {index + 1} of at most {max_runs}")
@@ -187,8 +209,10 @@ def correct_on_fe(
         correction.corrected = current
         if measured.verdicts.passed or index == max_runs - 1:
             break
-        moved = corrected_requirements(req, current, measured, moved)
-        designer = Designer(current.law, reference, moved)
+        pairs.append((final_rate(current.run, req.final_time), measured.omega_final))
+        target = secant_target(req.omega_f, pairs)
+        moved = corrected_requirements(req, current, measured, target)
+        designer = make_designer(current.law, reference, moved)
         redesigned = designer.design(previous=current.solution)
         current = redesigned.judged_against(req)
     return correction

@@ -13,7 +13,7 @@ import pandas as pd
 
 from workbench.spinweb.requirements import Requirements
 
-from .designer import Designer, DesignOptions, Progress, tell
+from .designer import DesignOptions, Progress, make_designer, tell
 from .reference import ReferenceTrajectory
 
 #: Trade-off front levels: the ω_min requirement moved by these shares of ω_min, and the
@@ -47,7 +47,7 @@ def trade_off_front(
         for level in levels:
             tell(progress, done / total, f"front {law}: {requirement} at {level:.4g}")
             moved = dataclasses.replace(req, **{key: level})
-            result = Designer(law, reference, moved, options).design(previous=previous)
+            result = make_designer(law, reference, moved, options).design(previous=previous)
             previous = result.solution or previous
             shown = level - req.omega_min if requirement == "omega_min" else level
             rows.append(

@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.spinweb.requirements import Requirements
 
-from .designer import Designer, DesignOptions, DesignResult
+from .designer import DesignOptions, DesignResult, make_designer
 from .families import family
 from .reference import ReferenceTrajectory
 from .robustness import RobustnessOptions, RobustnessReport, run_robustness
@@ -146,7 +146,7 @@ def robust_design(
         nonlocal previous
         if progress is not None:
             progress(min(0.95, len(outcome.steps) / 8), f"robust design: ρ = {share:.4g}")
-        designer = Designer(law, reference, req.tightened(share), design_options)
+        designer = make_designer(law, reference, req.tightened(share), design_options)
         design = designer.design(previous=previous).judged_against(req)
         previous = design.solution or previous
         built = family(law).build(list(design.parameters.values()), reference)
