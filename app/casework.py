@@ -1,9 +1,12 @@
 """Case files for the dashboard: the catalogue, the editable fields and server-side validation.
 
-Validation goes through the CLI's front door (:func:`workbench.spinweb.case.load_case`):
-:func:`validate_case` returns its one-line :class:`~workbench.errors.InputError`, and
-:func:`field_for_error` finds the form field the error names.  User text is only ever parsed as a
-TOML value (:func:`workbench.spinweb.cases.parse_value`), never evaluated.
+Validation goes through the CLI's front door (:func:`workbench.spinweb.case.load_case`), in a
+child process within a time and memory budget (:mod:`app.validation`), refusing a case that
+names a server-side file: :func:`validate_case` returns its one-line
+:class:`~workbench.errors.InputError`, and :func:`field_for_error` finds the form field the error
+names.  User text is only ever parsed as a TOML value (:func:`workbench.spinweb.cases.parse_value`),
+never evaluated; the session keeps the case as :func:`workbench.numbers.case_json` data (a NaN
+rejected, ±inf as "inf"/"-inf"), so what is launched is what was validated.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from workbench.errors import InputError
+from workbench.numbers import case_json
 from workbench.spinweb import case as front_door
 from workbench.spinweb.cases import parse_value
 from workbench.spinweb.ocp import OCPSection
@@ -59,12 +63,15 @@ def case_name(data: dict[str, Any]) -> str:
 
 
 def validate_case(data: dict[str, Any]) -> InputError | None:
-    """The CLI loader's error for this case, or None when it is valid."""
+    """The CLI loader's error for this case, or None when it is valid (off the request thread,
+    bounded: :func:`app.validation.validate_bounded`)."""
+    from .validation import validate_bounded
+
     try:
-        front_door.load_case(copy.deepcopy(data), SOURCE, CASE_FOLDERS[0])
+        data = case_json(data, SOURCE)
     except InputError as error:
         return error
-    return None
+    return validate_bounded(data, SOURCE, CASE_FOLDERS[0])
 
 
 def catalogue() -> dict[str, Path]:

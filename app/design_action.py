@@ -11,7 +11,7 @@ from workbench.errors import InputError
 from workbench.spinweb.design.families import FAMILIES
 
 from .launch import launch_controls, register_launcher
-from .store_access import fresh_store, store_url
+from .store_access import fresh_store
 
 PREFIX = "laws-design"
 #: The laws the design job accepts (families of the hub-coiled web).
@@ -76,13 +76,14 @@ def show_case(current):
 
 
 def design_request(law: str, objective: str, current: dict) -> tuple[str, dict]:
-    """The design job's options: the law and objective, and the stored solve as reference."""
+    """The design job's options: the law and objective, and the stored solve as reference (in
+    the dashboard's own store, which the launcher gives the job; never an option)."""
     if current.get("kind") != "web-ocp":
         raise InputError("case", f"{current['name']} is not a web OCP case", "choose one")
     options = {"law": law, "objective": objective}
     solve = stored_solve(current)
     if solve is not None:
-        options.update(solve_run_id=solve, db=store_url())
+        options.update(solve_run_id=solve)
     return "design", options
 
 

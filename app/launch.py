@@ -1,8 +1,10 @@
 """The one job launcher of the pages: a Launch button that runs a job on the current case as a
 background callback (diskcache manager: a separate process) with progress and cancel, stores
-the record (success or failure alike) and opens it in its view (Trajectories, or Web for an FE
-run, Laws for fit, design and robust runs).  The Run page launches any kind; the Laws page's
-"design to this case" launches a design job."""
+the record (a result or a crash alike; input the job rejects is shown and not stored) and opens
+it in its view (Trajectories, or Web for an FE run, Laws for fit, design and robust runs).  Jobs
+run only on the dashboard's own store and may not name server-side files; at most
+:func:`app.jobqueue.workers` run at once, a launch beyond waits and says "queued".  The Run page
+launches any kind; the Laws page's "design to this case" launches a design job."""
 
 from __future__ import annotations
 
@@ -13,7 +15,8 @@ from dash import Input, Output, State, callback, dcc, html, no_update
 
 from workbench.errors import InputError
 
-from .store_access import fresh_store
+from .jobqueue import worker_slot
+from .store_access import fresh_store, store_url
 
 #: Where a stored run of each kind opens.
 VIEW_OF = {"fe": "/web", "fit": "/laws", "design": "/laws", "robust": "/laws"}
@@ -39,12 +42,27 @@ def launch_controls(prefix: str, label: str = "Launch") -> list:
     ]
 
 
-def launch_job(kind: str, current: dict, options: dict, progress) -> tuple[str, object]:
-    """Run the job, store its record (success or failure alike); (run id, record)."""
+def launch_job(kind: str, current: dict, options: dict, progress) -> tuple[str | None, object]:
+    """Run the job on the dashboard's store, store its record unless the job rejected the input
+    (then the run id is None); (run id, record)."""
     from workbench.jobs import run_job
 
-    record = run_job(kind, current["data"], options, progress=progress, source=current["label"])
-    return fresh_store().save(record), record
+    record = run_job(
+        kind,
+        current["data"],
+        options,
+        progress=progress,
+        source=current["label"],
+        store_url=store_url(),
+        files=False,
+    )
+    if record.status == "invalid":
+        return None, record
+    store = fresh_store()
+    try:
+        return store.save(record), record
+    finally:
+        store.close()
 
 
 Request = Callable[..., tuple[str, dict]]
@@ -86,8 +104,11 @@ def register_launcher(prefix: str, states: Sequence[State], request: Request) ->
         def progress(fraction: float, text: str) -> None:
             set_progress((str(round(100 * max(0.0, min(1.0, fraction)))), text))
 
-        set_progress(("0", f"starting {kind} of {current['name']}"))
-        run_id, record = launch_job(kind, current, options, progress)
+        with worker_slot(lambda text: set_progress(("0", text))):
+            set_progress(("0", f"starting {kind} of {current['name']}"))
+            run_id, record = launch_job(kind, current, options, progress)
+        if run_id is None:
+            return html.Span(f"✘ {record.message}", className="status-bad"), no_update
         view = VIEW_OF.get(kind, "/trajectories")
         summary = html.Div(
             [

@@ -1,5 +1,7 @@
 """Cases: choose a case file, a stored case or an upload; edit it with messages beside each field;
-read its problem as equations.  The edited case becomes the session's current case."""
+read its problem as equations.  The edited case becomes the session's current case.  Each edit
+is validated off the request thread within a budget (:mod:`app.validation`); meanwhile the
+status says "validating…" (the callbacks' ``running``)."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ import dash
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html, no_update
 
 from workbench.errors import InputError
+from workbench.numbers import case_json
 
 from .. import casework
 from ..equations import Bold, Code, Math, Piece, case_equations
@@ -15,6 +18,12 @@ from ..store_access import get_store
 
 DEFAULT_CASE = "cases/yoyo.toml"
 STORED_PREFIX = "stored:"
+STATUS_STYLE = {"marginTop": "0.5rem"}
+#: While a callback validates: "validating…" shown, the previous verdict hidden.
+VALIDATING = [
+    (Output("case-validating", "children"), "validating…", ""),
+    (Output("case-status", "style"), {"display": "none"}, STATUS_STYLE),
+]
 
 
 def _stored_options() -> list[dict[str, str]]:
@@ -50,14 +59,20 @@ def layout(**_query) -> html.Div:
                                         persistence=True,
                                         persistence_type="session",
                                     ),
+                                    # no max_size here: the browser would drop a larger file
+                                    # without a word; parse_upload says it is too large
                                     dcc.Upload(
                                         html.Button("Upload a case file (TOML, ≤ 64 kB)"),
                                         id="case-upload",
-                                        max_size=casework.MAX_UPLOAD_BYTES,
                                         accept=".toml,text/plain",
                                         style={"marginTop": "0.5rem"},
                                     ),
-                                    html.Div(id="case-status", style={"marginTop": "0.5rem"}),
+                                    html.Div(
+                                        id="case-validating",
+                                        className="muted",
+                                        style={"marginTop": "0.5rem"},
+                                    ),
+                                    html.Div(id="case-status", style=STATUS_STYLE),
                                 ],
                                 className="panel",
                             ),
@@ -115,6 +130,8 @@ def _status(data: dict, error: InputError | None, unplaced: bool) -> html.Div:
 
 
 def _current(label: str, data: dict, error: InputError | None) -> dict:
+    if error is None:
+        data = case_json(data)  # what was validated, ±inf kept as "inf" through the browser
     return {
         "label": label,
         "name": casework.case_name(data),
@@ -159,6 +176,7 @@ def _equations(data: dict) -> list[html.Div]:
     Input("case-upload", "contents"),
     State("case-upload", "filename"),
     State("current-case", "data"),
+    running=VALIDATING,
 )
 def load_case(label, contents, filename, current):
     """A case from the list (or the session's edited copy of it) or from an upload, with its
@@ -190,6 +208,7 @@ def load_case(label, contents, filename, current):
     Input({"type": "case-field", "path": ALL, "text": ALL}, "value"),
     State("current-case", "data"),
     prevent_initial_call=True,
+    running=VALIDATING,
 )
 def edit_case(values, current):
     """Apply the form to the current case, validate it with the CLI's loader, show its

@@ -11,6 +11,7 @@ import dash
 from dash import Input, Output, State, callback, dcc, html, no_update
 
 from workbench.errors import InputError
+from workbench.numbers import case_json
 from workbench.store import RUN_KINDS
 
 from ..casework import RUN_KINDS_FOR
@@ -78,17 +79,31 @@ def options_hint(kind):
     return f"{kind} options and their defaults: {json.dumps(defaults)}"
 
 
+#: Longest options text read [characters].
+MAX_OPTIONS_TEXT = 20_000
+
+
 def parse_options(text: str) -> dict:
-    """The options box as a JSON object (json.loads; never evaluated)."""
+    """The options box as a JSON object (json.loads; never evaluated), as the jobs check it
+    (:func:`workbench.numbers.case_json`: no NaN, bounded nesting); ``db`` is refused: jobs run
+    on the dashboard's own store."""
+    if len(text or "") > MAX_OPTIONS_TEXT:
+        raise InputError("options", f"longer than {MAX_OPTIONS_TEXT} characters", "shorten them")
     try:
         options = json.loads(text or "{}")
     except json.JSONDecodeError as error:
         raise InputError(
             "options", f"not JSON: {error.msg}", 'write e.g. {"samples": 100}'
         ) from None
+    except RecursionError:
+        raise InputError("options", "nested too deeply", "flatten the object") from None
     if not isinstance(options, dict):
         raise InputError("options", "must be a JSON object", 'write e.g. {"samples": 100}')
-    return options
+    if "db" in options:
+        raise InputError(
+            "options.db", "jobs run on the dashboard's own store", "remove the db option"
+        )
+    return case_json(options, "options")
 
 
 def run_request(kind: str, options_text: str, _current: dict) -> tuple[str, dict]:
