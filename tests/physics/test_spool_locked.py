@@ -46,10 +46,11 @@ def test_the_locked_run_goes_on_to_t_end_from_the_deployment(runs):
     assert np.all(joined.states["L"][joined.t >= spool.t_reached] == spool.states["L"][-1])
 
 
-def test_momentum_energy_rate_and_tension_are_continuous_at_the_lock(runs):
+def test_momentum_rate_and_tension_are_continuous_at_the_lock(runs):
+    """The lock's impulse acts along the arms, inside the system: H and ω do not jump."""
     _, spool, joined = runs
     lock = spool.t.size  # first sample of the locked part
-    for name in ("angular_momentum", "energy", "tension"):
+    for name in ("angular_momentum", "tension"):
         before, after = getattr(joined, name)[lock - 1], getattr(joined, name)[lock]
         assert after == pytest.approx(before, rel=1e-6), name
     assert joined.omega[lock] == joined.omega[lock - 1]

@@ -6,7 +6,9 @@ point as the straight arm of the hub-coiled model (Eq. 3.43 at full length, J = 
 tests/physics/test_spinweb_simulation.py checks that the spool model at fixed L is that model).
 :func:`continue_locked` runs that straight model on to ``t_end`` under the same torque law and
 joins the two runs into one spool-coiled result (regime "locked" after the lock), so that a
-deployment can be judged at its t_f like a hub-coiled one.
+deployment can be judged at its t_f like a hub-coiled one.  The lock stops the pay-out at once:
+its impulse acts along the arms, so H and ω carry over, and the arms' radial kinetic energy
+½ a(L) L̇² is lost in it (a spool that brakes the arms over time is not modelled).
 """
 
 from __future__ import annotations
