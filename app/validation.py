@@ -46,19 +46,21 @@ def _address_space() -> int:
         return int(handle.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
 
 
-def _validate(connection, data: dict, source: str, base: str | None, memory: int) -> None:
-    """The child: cap its memory, load the case, send None or (where, problem, fix)."""
+def _validate(connection, source: str, base: str | None, memory: int) -> None:
+    """The child: cap its memory, then receive the case (so that it counts against the cap),
+    load it and send None or (where, problem, fix)."""
     limit = _address_space() + memory
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     try:
         from workbench.spinweb.case import load_case
 
+        data = connection.recv()
         load_case(data, source, Path(base) if base else None, files=False)
         answer = None
     except InputError as error:
         answer = (error.where, error.problem, error.fix)
     except MemoryError:
-        answer = (source, f"validating it needs more than {memory / 2**30:g} GiB", SMALLER)
+        answer = (source, f"validating it needs more than {memory / 2**20:.0f} MiB", SMALLER)
     except Exception as error:  # noqa: BLE001 - a crash is an answer, not a dead server
         answer = (source, f"cannot be validated ({crash_line(error)})", None)
     connection.send(answer)
@@ -81,23 +83,21 @@ def validate_bounded(
         return InputError(source, "the server is busy validating other cases", "try again")
     try:
         context = _context()
-        receiving, sending = context.Pipe(duplex=False)
-        child = context.Process(
-            target=_validate,
-            args=(sending, data, source, str(base) if base else None, memory),
-            daemon=True,
-        )
+        ours, theirs = context.Pipe()
+        arguments = (theirs, source, str(base) if base else None, memory)
+        child = context.Process(target=_validate, args=arguments, daemon=True)
         child.start()
-        sending.close()
+        theirs.close()
         try:
-            answer = receiving.recv() if receiving.poll(seconds) else "timeout"
-        except EOFError:  # the child died without answering (killed for memory, say)
+            ours.send(data)
+            answer = ours.recv() if ours.poll(seconds) else "timeout"
+        except (EOFError, BrokenPipeError):  # the child died without answering
             answer = (source, "validating it ended the checking process", SMALLER)
         if answer == "timeout":
             child.kill()
             answer = (source, f"validating it takes longer than {seconds:g} s", SMALLER)
         child.join(timeout=5)
-        receiving.close()
+        ours.close()
     finally:
         _SLOTS.release()
     return None if answer is None else InputError(*answer)

@@ -15,7 +15,7 @@ MAX_SEGMENTS = 1000
 #: Collocation nodes of the whole initial mesh (all phases), and of any refined mesh.
 MAX_TOTAL_NODES = 20_000
 #: Estimated memory of one NLP (variables, Jacobian, Hessian, factorisation) [bytes].
-MAX_NLP_BYTES = 4 * 2**30
+MAX_NLP_BYTES = 2**30
 #: Nodes of a finite-element web (a square net of ``(side_length / mesh_width + 1)²`` nodes).
 MAX_FE_NODES = 20_000
 #: Node snapshots kept by an FE run, times its nodes (each snapshot holds 3 floats per node).

@@ -17,6 +17,9 @@ from page_timing import chrome_options, have_chromium
 
 ARTIFACTS = Path(__file__).resolve().parents[1] / "artifacts"
 FILLER_RUNS = 1000
+#: How long a browser test waits for a condition [s]: generous, so that no test depends on the
+#: machine's speed or load (a test waits on what it checks, never sleeps a fixed time).
+PATIENCE = 120.0
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ from __future__ import annotations
 import copy
 
 import pytest
-from conftest import screenshot
+from conftest import PATIENCE, screenshot
 from dashboard_seed import DESIGN_DEMO
 from selenium.webdriver.common.by import By
 from test_dashboard_workflows import choose_case, figure_data, open_page, wait_until
@@ -57,7 +57,7 @@ def test_design_run_shows_its_badge_verdicts_law_name_optimum_and_limits(browser
     url, ids = seeded
     design, fit = load(url, ids["design"]), load(url, ids["fit"])
     open_page(browser, f"/laws?runs={ids['fit']},{ids['design']}")
-    browser.wait_for_element("#laws-figure g.trace", timeout=30)
+    browser.wait_for_element("#laws-figure g.trace", timeout=PATIENCE)
     badge = browser.find_element(".design-panel .badge").text
     assert badge == design.payload["verdict"] == design.status
     fit_badge = browser.find_element(".fit-panel .badge").text
@@ -76,7 +76,7 @@ def test_design_run_shows_its_badge_verdicts_law_name_optimum_and_limits(browser
         assert row[COLUMNS.index("pass")] == ("✔ pass" if entry["pass"] else "✘ fail")
     laws = table_cells(browser, "laws-table")
     assert [row[0] for row in laws] == ["spool, curve fit", "mk-modified, designed for effort"]
-    traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=20)
+    traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=PATIENCE)
     names = [trace["name"] for trace in traces]
     assert any(name.startswith("mk-modified, designed for effort · closed_loop") for name in names)
     assert any(name.startswith("spool, curve fit · closed_loop") for name in names)
@@ -168,27 +168,29 @@ def test_design_to_this_case_runs_a_design_and_opens_it(browser, seeded):
     url, ids = seeded
     open_page(browser, "/")
     choose_case(browser, f"stored: {DESIGN_DEMO}")
-    browser.wait_for_contains_text("#case-status", f"{DESIGN_DEMO} (web-ocp) is valid", timeout=20)
+    browser.wait_for_contains_text(
+        "#case-status", f"{DESIGN_DEMO} (web-ocp) is valid", timeout=PATIENCE
+    )
     browser.find_element("#nav-laws").click()
-    browser.wait_for_contains_text("#laws-design-case", DESIGN_DEMO, timeout=15)
+    browser.wait_for_contains_text("#laws-design-case", DESIGN_DEMO, timeout=PATIENCE)
     browser.find_element("#laws-design-law").click()
     option = "//label[contains(@class, 'dash-dropdown-option')][normalize-space()='mk-modified']"
     wait_until(lambda: browser.driver.find_elements(By.XPATH, option))
     browser.driver.find_element(By.XPATH, option).click()
     launch = browser.find_element("#laws-design-launch")
     launch.click()
-    wait_until(lambda: launch.get_attribute("disabled"), timeout=10)
+    wait_until(lambda: launch.get_attribute("disabled"), timeout=PATIENCE)
     wait_until(lambda: "/laws?runs=" in browser.driver.current_url, timeout=180)
     run_id = browser.driver.current_url.split("runs=")[1]
     record = load(url, run_id)
     assert record.kind == "design" and record.case_name == DESIGN_DEMO
     assert record.options["law"] == "mk-modified"
     assert record.options["solve_run_id"] == ids["demo-solve"]  # the stored solve, no re-solve
-    browser.wait_for_element("#laws-figure g.trace", timeout=30)
+    browser.wait_for_element("#laws-figure g.trace", timeout=PATIENCE)
     heading = browser.find_element(".design-panel h3").text
     assert heading.startswith(f"mk-modified, designed for effort · {run_id[:8]}")
     assert browser.find_element(".design-panel .badge").text == record.status
-    traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=20)
+    traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=PATIENCE)
     assert len(optimum_traces(traces)) == 1
     screenshot(browser, "laws-design-action")
     assert browser.get_logs() == []

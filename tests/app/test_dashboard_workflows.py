@@ -9,7 +9,7 @@ import unicodedata
 
 import numpy as np
 import pytest
-from conftest import screenshot
+from conftest import PATIENCE, screenshot
 from dashboard_seed import SPOOL_LAW, case_data
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
@@ -25,7 +25,7 @@ def open_page(duo, path: str) -> None:
     duo.driver.get(duo.server_url + path)
     duo.driver.execute_script("window.sessionStorage.clear()")
     duo.driver.get(duo.server_url + path)
-    duo.wait_for_element("h2", timeout=15)
+    duo.wait_for_element("h2", timeout=PATIENCE)
 
 
 def field(duo, label: str):
@@ -40,7 +40,9 @@ def set_text(element, text: str) -> None:
     element.send_keys(text, Keys.ENTER)
 
 
-def wait_until(predicate, timeout: float = 30.0, step: float = 0.2):
+def wait_until(predicate, timeout: float = PATIENCE, step: float = 0.2):
+    """The predicate's first true value, polled every ``step`` seconds for up to ``timeout``
+    (generous: a test waits on its condition, never on the machine's speed)."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         value = predicate()
@@ -63,21 +65,21 @@ def figure_data(duo, graph_id: str) -> list[dict]:
 
 def test_invalid_parameter_shows_the_cli_message_beside_the_field(browser):
     open_page(browser, "/")
-    browser.wait_for_element("#case-form fieldset", timeout=15)
+    browser.wait_for_element("#case-form fieldset", timeout=PATIENCE)
     value, message = field(browser, "web_mass")
     set_text(value, "-1")
-    text = wait_until(lambda: message.text, timeout=15)
+    text = wait_until(lambda: message.text, timeout=PATIENCE)
     data = case_data("yoyo")
     data["parameters"]["web_mass"]["value"] = -1
     with pytest.raises(InputError) as expected:  # the CLI's loader on the same edit
         load_case(data)
     assert text == str(expected.value)
     assert "[parameters].web_mass" in text
-    browser.wait_for_contains_text("#case-status", "invalid", timeout=10)
+    browser.wait_for_contains_text("#case-status", "invalid", timeout=PATIENCE)
     screenshot(browser, "workflow-invalid-parameter")
     set_text(value, "0.0")
-    wait_until(lambda: message.text == "", timeout=15)
-    browser.wait_for_contains_text("#case-status", "is valid", timeout=10)
+    wait_until(lambda: message.text == "", timeout=PATIENCE)
+    browser.wait_for_contains_text("#case-status", "is valid", timeout=PATIENCE)
     assert browser.get_logs() == []
 
 
@@ -112,20 +114,20 @@ return {
 
 def test_equations_are_mathml_and_show_an_edited_value(browser):
     open_page(browser, "/")
-    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=20)
+    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=PATIENCE)
     state = browser.driver.execute_script(MATH_STATE)
     assert state["mathml"] and state["mathjax"] == 0
     assert state["fraction_over_letter"] > 1.5
     value, _ = field(browser, "t_end")
     set_text(value, "45")
-    wait_until(lambda: formula_text(browser).endswith("|t=45s"), timeout=15)
+    wait_until(lambda: formula_text(browser).endswith("|t=45s"), timeout=PATIENCE)
     assert "t=60s" not in formula_text(browser)
     assert browser.get_logs() == []
 
 
 def test_hostile_text_in_a_formula_stays_text(browser):
     open_page(browser, "/")
-    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=20)
+    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=PATIENCE)
     value, _ = field(browser, "t_end")
     hostile = "</math><script>window.pwned=true</script><img src=x onerror=window.pwned=true>"
     set_text(value, hostile)
@@ -134,12 +136,12 @@ def test_hostile_text_in_a_formula_stays_text(browser):
     assert state["scripts"] == 0 and not state["pwned"]
     assert browser.driver.find_elements(By.CSS_SELECTOR, "#case-equations img") == []
     set_text(value, "60")
-    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=15)
+    wait_until(lambda: formula_text(browser).endswith("|t=60s"), timeout=PATIENCE)
 
 
 def choose_case(duo, label: str) -> None:
     """Pick ``label`` in the Cases page's dropdown (typed into its search box)."""
-    duo.wait_for_element("#case-form fieldset", timeout=15)
+    duo.wait_for_element("#case-form fieldset", timeout=PATIENCE)
     duo.find_element("#case-choice").click()
     duo.find_element("input.dash-dropdown-search").send_keys(label.split(":")[-1].strip()[:12])
     option = "//label[contains(@class, 'dash-dropdown-option')]"
@@ -151,7 +153,7 @@ def choose_case(duo, label: str) -> None:
 def test_a_stored_case_opens_in_the_editor(browser, seeded):
     open_page(browser, "/")
     choose_case(browser, "stored: web-mk")
-    browser.wait_for_contains_text("#case-status", "web-mk (physics) is valid", timeout=20)
+    browser.wait_for_contains_text("#case-status", "web-mk (physics) is valid", timeout=PATIENCE)
     name, _ = field(browser, "name")
     assert name.get_attribute("value") == "web-mk"
     assert browser.get_logs() == []
@@ -167,14 +169,14 @@ def yoyo_omega(t: np.ndarray) -> np.ndarray:
 
 def test_launched_simulation_shows_omega_and_enters_the_runs_table(browser):
     open_page(browser, "/")
-    browser.wait_for_contains_text("#case-status", "yoyo (physics) is valid", timeout=15)
+    browser.wait_for_contains_text("#case-status", "yoyo (physics) is valid", timeout=PATIENCE)
     browser.find_element("#nav-run").click()
-    browser.wait_for_contains_text("#run-case", "yoyo", timeout=10)
+    browser.wait_for_contains_text("#run-case", "yoyo", timeout=PATIENCE)
     browser.find_element("#run-launch").click()
-    wait_until(lambda: "/trajectories?runs=" in browser.driver.current_url, timeout=60)
+    wait_until(lambda: "/trajectories?runs=" in browser.driver.current_url, timeout=PATIENCE)
     run_id = browser.driver.current_url.split("runs=")[1]
-    browser.wait_for_contains_text("#trajectory-table", "yoyo", timeout=20)
-    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=20)
+    browser.wait_for_contains_text("#trajectory-table", "yoyo", timeout=PATIENCE)
+    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=PATIENCE)
     omega = next(trace for trace in traces if trace["yaxis"] == "y")
     t, values = np.array(omega["x"]), np.array(omega["y"])
     assert len(t) > 5
@@ -183,7 +185,7 @@ def test_launched_simulation_shows_omega_and_enters_the_runs_table(browser):
     screenshot(browser, "workflow-launched-simulation")
     browser.find_element("#nav-runs").click()
     first = '#runs-grid .ag-row[row-index="0"] [col-id="run_id"]'
-    browser.wait_for_text_to_equal(first, run_id, timeout=20)
+    browser.wait_for_text_to_equal(first, run_id, timeout=PATIENCE)
     screenshot(browser, "workflow-runs-table")
     assert browser.get_logs() == []
 
@@ -193,13 +195,13 @@ def test_two_runs_compare(browser, seeded):
     open_page(browser, "/runs")
     for name in ("yoyo", "web-mk"):
         row = f'#runs-grid .ag-row[row-id="{ids[name]}"]'
-        browser.wait_for_element(row, timeout=20)
+        browser.wait_for_element(row, timeout=PATIENCE)
         browser.find_element(f"{row} .ag-selection-checkbox input").click()
     link = browser.find_element("#runs-compare")
-    wait_until(lambda: ids["web-mk"] in (link.get_attribute("href") or ""), timeout=10)
+    wait_until(lambda: ids["web-mk"] in (link.get_attribute("href") or ""), timeout=PATIENCE)
     link.click()
-    browser.wait_for_element("#trajectory-table tbody tr:nth-child(2)", timeout=20)
-    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=20)
+    browser.wait_for_element("#trajectory-table tbody tr:nth-child(2)", timeout=PATIENCE)
+    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=PATIENCE)
     names = {trace["name"] for trace in traces}
     assert any(ids["yoyo"][:8] in name for name in names)
     assert any(ids["web-mk"][:8] in name for name in names)
@@ -213,10 +215,10 @@ def test_export_downloads_the_fitted_parameters(browser, seeded, fmt):
     target = browser.download_folder / f"control-laws.{fmt}"
     target.unlink(missing_ok=True)
     open_page(browser, f"/export?runs={ids['fit']}")
-    browser.wait_for_element("#export-table", timeout=20)
+    browser.wait_for_element("#export-table", timeout=PATIENCE)
     browser.driver.find_element(By.XPATH, f"//label[normalize-space()='{fmt}']").click()
     browser.find_element("#export-download-button").click()
-    wait_until(lambda: target.exists() and target.stat().st_size > 0, timeout=20)
+    wait_until(lambda: target.exists() and target.stat().st_size > 0, timeout=PATIENCE)
     table = read_table(target)
     assert list(table["fit_run_id"]) == [ids["fit"]]
     store = open_store(url)
@@ -235,20 +237,20 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
     url, _ = seeded
     open_page(browser, "/")
     choose_case(browser, "cases/web-case1.toml")
-    browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=20)
+    browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=PATIENCE)
     browser.find_element("#nav-run").click()
-    browser.wait_for_contains_text("#run-case", "web-case1", timeout=10)
-    browser.wait_for_contains_text("#run-options-hint", '"solver": "ipopt"', timeout=10)
+    browser.wait_for_contains_text("#run-case", "web-case1", timeout=PATIENCE)
+    browser.wait_for_contains_text("#run-options-hint", '"solver": "ipopt"', timeout=PATIENCE)
     launch, cancel = browser.find_element("#run-launch"), browser.find_element("#run-cancel")
     assert cancel.get_attribute("disabled")
     launch.click()
     # the job's first report ("starting solve ...", then the solver's mesh passes)
-    progress = wait_until(lambda: browser.find_element("#run-progress-text").text, timeout=30)
+    progress = wait_until(lambda: browser.find_element("#run-progress-text").text, timeout=PATIENCE)
     assert "solve" in progress or "mesh pass" in progress
     wait_until(lambda: launch.get_attribute("disabled") and not cancel.get_attribute("disabled"))
     screenshot(browser, "workflow-running-job")
     cancel.click()
-    wait_until(lambda: not launch.get_attribute("disabled"), timeout=20)
+    wait_until(lambda: not launch.get_attribute("disabled"), timeout=PATIENCE)
     assert "/run" in browser.driver.current_url
     store = open_store(url)
     time.sleep(1.0)
@@ -260,7 +262,7 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
 def test_fe_animation_plays_pauses_and_scrubs_beside_the_stored_omega(browser, seeded):
     url, ids = seeded
     open_page(browser, f"/web?runs={ids['fe']}")
-    browser.wait_for_element("#web-animation .scatterlayer .trace", timeout=60)
+    browser.wait_for_element("#web-animation .scatterlayer .trace", timeout=PATIENCE)
     controls = browser.driver.execute_script(
         """const plot = document.querySelector('#web-animation .js-plotly-plot');
         return {buttons: plot.layout.updatemenus[0].buttons.map(b => b.label),
@@ -272,7 +274,7 @@ def test_fe_animation_plays_pauses_and_scrubs_beside_the_stored_omega(browser, s
     store = open_store(url)
     history = store.load(ids["fe"]).trajectories["history"]
     store.close()
-    traces = wait_until(lambda: figure_data(browser, "web-omega"), timeout=20)
+    traces = wait_until(lambda: figure_data(browser, "web-omega"), timeout=PATIENCE)
     omega = next(trace for trace in traces if trace["yaxis"] == "y")
     assert np.allclose(omega["x"], history["t"]) and np.allclose(omega["y"], history["omega"])
     screenshot(browser, "workflow-fe-animation")
@@ -285,7 +287,7 @@ def test_laws_page_shows_the_stored_rate_interval_and_margin_curves(browser, see
     robust, fit = store.load(ids["robust"]), store.load(ids["fit"])
     store.close()
     open_page(browser, f"/laws?runs={ids['fit']},{ids['robust']}")
-    browser.wait_for_element(".robust-panel .js-plotly-plot", timeout=30)
+    browser.wait_for_element(".robust-panel .js-plotly-plot", timeout=PATIENCE)
     low, high = robust.payload["ci95"]
     rate = browser.find_element(".robust-rate").text
     assert f"success rate {100 * robust.payload['success_rate']:.1f} %" in rate
