@@ -133,6 +133,8 @@ def test_robust_exits_0_when_the_lower_bound_reaches_the_target(runner, tmp_path
         ),
         (["robust", "CASE", "--law", "spool"], "hub-coiled"),
         (["fit", "CASE", "--law", "spool"], "runs on the spool-coiled model"),
+        (["design", "CASE", "--law", "spool", "--fe", "CASE"], "--fe: the FE web has no spools"),
+        (["design", "CASE", "--law", "spool", "--robust", "0.9"], "--robust: the Monte-Carlo"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(runner, tmp_path, args, where):

@@ -11,11 +11,13 @@ from typer.testing import CliRunner
 from workbench.cli import app
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
+from workbench.spinweb.case import load_case
 from workbench.spinweb.design.designer import DesignOptions, design_law
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.pipeline import reference_from_case
-from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
+from workbench.spinweb.models import HUB_COILED, SPOOL_COILED, hub_coiled_initial_state
 from workbench.spinweb.requirements import case_requirements, evaluate, trajectory_of_simulation
+from workbench.spinweb.spool_locked import continue_locked
 from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
@@ -135,3 +137,41 @@ def test_the_fe_correction_ends_with_an_fe_run_that_passes(optimum, designs):
     assert abs(last.omega_final / reference.parameters.omega_f - 1) <= 0.01
     assert correction.corrected.parameters["omega_f"] > design.parameters["omega_f"]
     assert correction.summary()["analytical_parameters"] == design.parameters
+
+
+#: Requirements a spool-hedgepeth schedule can meet (paying out at 0.3 then 1.5 m/s): the case's
+#: ω_min, ω_f ± 1 % and t_f = 200 s, with the arm tolerances of the locked arms' free swing.
+SPOOL_REQUIREMENTS = """
+[requirements]
+final_angle_tolerance = 0.06
+final_angle_rate_tolerance = 0.08
+residual_amplitude = 0.1
+"""
+
+
+def test_the_spool_law_designed_by_the_command_meets_its_requirements_when_re_simulated(tmp_path):
+    """``design --law spool`` on a spool physics case (its run is the reference); least effort
+    puts ω(t_f) on the band's lower edge, 0.99 ω_f.  Measured: M̂ = 531.0 N m, t_r = 145.80 s,
+    t_ramp = 1.73 s."""
+    from conftest import SPOOL_CASE
+
+    path = tmp_path / "spool.toml"
+    path.write_text(SPOOL_CASE + SPOOL_REQUIREMENTS)
+    args = ["design", str(path), "--law", "spool", "--json", "--no-store"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout.splitlines()[-1])
+    assert summary["status"] == "pass" and summary["law"] == "spool"
+    data = read_toml(path)
+    data["law"] = {"name": "spool-hedgepeth", **summary["fixed"], **summary["parameters"]}
+    case = load_case(data)
+    x0, regime = case.initial_state()
+    options = SimulationOptions(t_end=200.0, rtol=1e-10, atol=1e-10, max_step=0.02)
+    constants = case.parameters.constants()
+    spool = simulate(SPOOL_COILED, constants, case.law, x0, regime, options)
+    run = continue_locked(spool, case.law, constants, options)
+    req = case_requirements(data)
+    verdicts = evaluate(trajectory_of_simulation(run), req)
+    assert verdicts.passed, verdicts.message
+    assert verdicts["deployed"].value < 200.0
+    assert run.omega[-1] == pytest.approx(0.99 * req.omega_f, rel=1e-3)

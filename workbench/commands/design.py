@@ -33,7 +33,7 @@ def _print(summary: dict) -> None:
 
 def design_command(
     target: Annotated[str, typer.Argument(help="web OCP case (.toml) or the id of a solve run")],
-    law: Annotated[str, typer.Option("--law", help="mk, mk-power or mk-modified")],
+    law: Annotated[str, typer.Option("--law", help="mk, mk-power, mk-modified or spool")],
     objective: Annotated[
         str, typer.Option("--objective", help="effort (least ∫M²) or closeness (to the optimum)")
     ] = "effort",
@@ -62,11 +62,10 @@ def design_command(
     force: ForceOption = False,
 ) -> None:
     """Design LAW to the case's [requirements]; exit 0 when every requirement passes, 1 if not."""
-    from workbench.spinweb.design.families import family
+    from workbench.jobs.design import check_law_options
 
     err = Console(stderr=True)
-    if family(law).model != "hub-coiled":
-        raise InputError("--law", f"{law!r} cannot be designed", "use mk, mk-power or mk-modified")
+    check_law_options(law, fe, robust)
     if objective not in OBJECTIVES:
         raise InputError(
             "--objective", f"unknown objective {objective!r}", "use effort or closeness"

@@ -1,8 +1,9 @@
-"""The design job: an MK-type law designed to the case's requirements, confirmed and judged.
+"""The design job: a law designed to the case's requirements, confirmed and judged.
 
 Case: a web OCP case (solved here unless ``solve_run_id`` names a stored solve in the store at
-``store_url``, an argument and never an option);
-its ``[requirements]`` table sets the limits.  Options: ``law`` (mk, mk-power, mk-modified),
+``store_url``, an argument and never an option), or a spool OCP or spool physics case for the
+spool law; its ``[requirements]`` table sets the limits.  Options: ``law`` (mk, mk-power,
+mk-modified, spool),
 ``objective`` ("effort": least ∫M² dt; "closeness": nearest the optimal torque history),
 ``design`` (fields of :class:`~workbench.spinweb.design.designer.DesignOptions`), ``front``
 (also compute the trade-off front), ``robust`` (fields of
@@ -64,21 +65,34 @@ def _robust(settings: dict, reference, requirements, design_options, progress):
     return robust_design(law, reference, requirements, options, design_options, progress)
 
 
+def check_law_options(law: str, fe_case: Any, robust: Any) -> None:
+    """The spool law is designed on the analytical model alone: the FE web's arms are coiled on
+    the hub (no spools), and the Monte-Carlo samples the hub-coiled model."""
+    from workbench.spinweb.design.families import family
+
+    if family(law).model == "hub-coiled":
+        return
+    if fe_case:
+        raise InputError("--fe", f"the FE web has no spools to run {law!r} on", "leave out --fe")
+    if robust is not None:
+        raise InputError(
+            "--robust",
+            f"the Monte-Carlo samples hub-coiled webs, not {law!r}",
+            "leave out --robust",
+        )
+
+
 def execute(
     case: dict, source: str, options: dict, progress=None, reference=None, store_url=None
 ) -> tuple[RunRecord, dict[str, Any]]:
     """Design, confirm, optionally sweep the front and correct on the FE web; build the record."""
     from workbench.spinweb.design.designer import design_law
-    from workbench.spinweb.design.families import family
     from workbench.spinweb.design.front import trade_off_front
     from workbench.spinweb.design.record import design_record
     from workbench.spinweb.requirements import case_requirements
 
     settings = checked_options(options, OPTIONS, "design")
-    if family(settings["law"]).model != "hub-coiled":
-        raise InputError(
-            "--law", f"{settings['law']!r} cannot be designed", "use mk, mk-power, mk-modified"
-        )
+    check_law_options(settings["law"], settings["fe_case"], settings["robust"])
     design_options = _design_options(settings)
     requirements = case_requirements(case)
     timings: dict[str, float] = {}

@@ -7,10 +7,13 @@ SLSQP on the event simulation (run on past full deployment with the spools locke
 :mod:`workbench.spinweb.spool_locked`): minimise ∫M² dt / J* (or ∫(M − M*)² dt / J*) subject to
 every requirement's margin ≥ 0 on the limits tightened by the back-off, each margin divided by
 its scale: constraints, not penalties, with finite-difference gradients.  The design is then
-confirmed and judged like every design (:meth:`Designer.judged`: rtol 1e-10); a miss moves
-the aimed limits past it, up to ``rounds`` designs.  Where SLSQP finds no feasible point, the
-least total scaled violation, and each binding requirement's violation minimised alone, say
-which requirements bind (:class:`~.designer.Binding`).
+confirmed and judged like every design (:meth:`Designer.judged`: rtol 1e-10); a small miss
+moves the aimed limits past it, up to ``rounds`` designs.
+
+The design starts from a point inside the limits: the elastic problem min Σ s_r subject to
+margin_r(θ) + s_r ≥ 0, s ≥ 0, solved from the reference's schedule.  Where its least violation
+is not zero, no parameters meet the requirements, and it says which bind (together), as for the
+MK-type laws; each binding requirement's s_r is then minimised with the others free (alone).
 """
 
 from __future__ import annotations
@@ -27,14 +30,20 @@ from workbench.spinweb.requirements import Requirements, evaluate, trajectory_of
 from .designer import Binding, Designer, DesignResult, Progress, tell, torque_measures
 
 #: Finite-difference step of SLSQP in the scaled parameters (θ / θ_start); the simulations
-#: inside run at SIMULATION_RTOL, so their noise stays far below the step.
-FD_STEP = 1e-5
-SIMULATION_RTOL = 1e-10
+#: inside run at SIMULATION_RTOL (DIAGNOSIS_RTOL in the elastic problems, whose slacks are
+#: reported to 3 digits), so their noise stays far below the step.
+FD_STEP = 1e-4
+SIMULATION_RTOL = 1e-9
+DIAGNOSIS_RTOL = 1e-7
 #: Margin given to SLSQP for a requirement whose value is not finite (the run fell short).
 UNREACHED = -1e3
 MAX_ITERATIONS = 60
-#: Simulations allowed to each least-violation search of the diagnosis.
-DIAGNOSIS_EVALUATIONS = 120
+DIAGNOSIS_ITERATIONS = 20
+#: A scaled violation above this at SLSQP's end: no parameters reach the limits (a design that
+#: misses only in its confirmation is aimed past the miss instead).
+OUTSIDE = 1e-4
+#: Weight of the other slacks when one requirement's violation is minimised alone.
+OTHERS_FREE = 1e-6
 
 
 class SpoolDesigner(Designer):
@@ -52,16 +61,16 @@ class SpoolDesigner(Designer):
             for low, high, s in zip(self.family.lower, upper, self.scales(), strict=True)
         ]
 
-    def evaluator(self, req: Requirements):
+    def evaluator(self, req: Requirements, rtol: float = SIMULATION_RTOL):
         """x (scaled θ) -> (objective, margins by requirement divided by their scales, those
-        scales), cached by x."""
+        scales), simulated at ``rtol`` and cached by x."""
         cache: dict[bytes, tuple[float, dict[str, float], dict[str, float]]] = {}
         scales, objective = self.scales(), self.options.objective
 
         def at(x: np.ndarray) -> tuple[float, dict[str, float], dict[str, float]]:
             key = np.asarray(x, float).tobytes()
             if key not in cache:
-                run = self.simulate(np.asarray(x) * scales, rtol=SIMULATION_RTOL)
+                run = self.simulate(np.asarray(x) * scales, rtol=rtol)
                 items = [
                     i for i in evaluate(trajectory_of_simulation(run), req).items if i.measured
                 ]
@@ -74,32 +83,82 @@ class SpoolDesigner(Designer):
 
         return at
 
-    def optimise(self, x0: np.ndarray, req: Requirements) -> tuple[np.ndarray, str]:
-        """SLSQP from ``x0``: the least objective with every scaled margin ≥ 0."""
-        at = self.evaluator(req)
-        names = list(at(x0)[1])
+    def optimise(
+        self,
+        x0: np.ndarray,
+        req: Requirements,
+        slack_weights: dict[str, float] | None = None,
+        progress: Progress = None,
+    ) -> tuple[np.ndarray, dict[str, float], str]:
+        """SLSQP from ``x0``: the least objective with every scaled margin ≥ 0; or, with
+        ``slack_weights``, the elastic problem min Σ w_r s_r, margin_r + s_r ≥ 0 over those
+        requirements.  Returns (x, scaled slacks, SLSQP's message)."""
+        elastic = slack_weights is not None
+        at = self.evaluator(req, DIAGNOSIS_RTOL if elastic else SIMULATION_RTOL)
+        n, iterations = len(x0), DIAGNOSIS_ITERATIONS if elastic else MAX_ITERATIONS
+        names = list(slack_weights or at(x0)[1])
+        weights = np.array([(slack_weights or {}).get(name, 0.0) for name in names])
+
+        def margins(z):
+            return np.array([at(z[:n])[1][name] for name in names])
+
+        if not elastic:
+            start, bounds = np.asarray(x0, float), self.bounds()
+
+            def objective(z):
+                return at(z)[0]
+
+            def constraint(z):
+                return margins(z)
+        else:
+            slack0 = np.maximum(0.0, -margins(np.asarray(x0, float)))
+            start = np.concatenate([x0, slack0])
+            bounds = self.bounds() + [(0.0, None)] * len(names)
+
+            def objective(z):
+                return float(weights @ z[n:])
+
+            def constraint(z):
+                return margins(z) + z[n:]
+
+        count = iter(range(1, iterations + 1))
+
+        def report(z):
+            tell(progress, 0.5, f"SLSQP iteration {next(count)}: objective {objective(z):.6g}")
+
         found = minimize(
-            lambda x: at(x)[0],
-            x0,
+            objective,
+            start,
             method="SLSQP",
-            bounds=self.bounds(),
-            constraints=[{"type": "ineq", "fun": lambda x: np.array([at(x)[1][n] for n in names])}],
-            options={"maxiter": MAX_ITERATIONS, "eps": FD_STEP, "ftol": 1e-10},
+            bounds=bounds,
+            constraints=[{"type": "ineq", "fun": constraint}],
+            options={"maxiter": iterations, "eps": FD_STEP, "ftol": 1e-8 if elastic else 1e-10},
+            callback=report,
         )
-        return np.asarray(found.x, float), str(found.message)
+        x = np.asarray(found.x[:n], float)
+        slacks = {name: max(0.0, -at(x)[1][name]) for name in names}
+        return x, slacks, str(found.message)
 
     def theta_of(self, x: np.ndarray) -> dict[str, float]:
         values = np.asarray(x) * self.scales()
         return dict(zip(self.family.names, map(float, values), strict=True))
 
     def start_point(self) -> np.ndarray:
-        """The reference's own schedule (M̂ at most half M_max), scaled: x = 1."""
+        """The reference's release and ramp times, with M̂ from the angular-momentum balance
+        H(t_f) = J_end ω_f (J_end = H/ω at the end of the reference schedule's run, the torque
+        impulse M̂ (t_r + t_ramp/2)), at most half M_max; scaled."""
         x = np.ones(len(self.family.names))
-        x[0] = min(1.0, 0.5 * self.req.torque_max / self.scales()[0])
+        scales = self.scales()
+        run = self.simulate(scales, rtol=DIAGNOSIS_RTOL)
+        inertia = run.angular_momentum[-1] / run.omega[-1]
+        impulse = inertia * self.req.omega_f - run.angular_momentum[0]
+        _, release, ramp = scales
+        torque = max(impulse / (release + 0.5 * ramp), 0.0)
+        x[0] = min(torque, 0.5 * self.req.torque_max) / scales[0]
         return x
 
     def design(self, progress: Progress = None, previous: Solution | None = None) -> DesignResult:
-        """Design, confirm, and tighten until the confirming run passes (module doc)."""
+        """A point inside the limits first, then the design from it (module doc)."""
         started = time.perf_counter()
         x = self.start_point()
         if not self.options.enforce_requirements:
@@ -108,49 +167,40 @@ class SpoolDesigner(Designer):
             result = self.judged(self.theta_of(found.x), "requirements not imposed", 0.0)
             result.timings = {"design": time.perf_counter() - started}
             return result
+        tell(progress, 0.05, "SLSQP: least violation of the requirements (elastic)")
+        names = self.evaluator(self.req)(x)[1]
+        x, together, _ = self.optimise(x, self.req, dict.fromkeys(names, 1.0), progress)
+        if max(together.values(), default=0.0) > OUTSIDE:
+            result = self.diagnosed(x, together, progress)
+            result.timings = {"diagnosis": time.perf_counter() - started}
+            return result
         aimed = self.req.tightened(self.options.backoff)
-        result = None
         for round_ in range(self.options.rounds):
-            tell(progress, 0.1 + 0.6 * round_ / self.options.rounds, f"SLSQP, round {round_ + 1}")
-            x, message = self.optimise(x, aimed)
+            tell(progress, 0.3 + 0.6 * round_ / self.options.rounds, f"SLSQP, round {round_ + 1}")
+            x, misses, message = self.optimise(x, aimed, progress=progress)
             result = self.judged(self.theta_of(x), f"SLSQP: {message}", self.options.backoff)
-            if result.success:
+            if result.success or max(misses.values(), default=0.0) > OUTSIDE:
                 break
             aimed = aimed.moved_past(result.verdicts)
-        timings = {"design": time.perf_counter() - started}
-        if not result.success:
-            tell(progress, 0.8, "no design meets the requirements: least violations")
-            started = time.perf_counter()
-            result = self.diagnose_violations(x)
-            timings["diagnosis"] = time.perf_counter() - started
-        result.timings = timings
+        result.timings = {"design": time.perf_counter() - started}
         tell(progress, 1.0, result.status)
         return result
 
-    def diagnose_violations(self, x: np.ndarray) -> DesignResult:
-        """The least Σ scaled violation (together), then each violated requirement's own
-        least violation with the others free (alone), in the requirement's unit."""
-        at = self.evaluator(self.req)
-
-        def violation(x, names=None) -> float:
-            margins = at(x)[1]
-            return sum(max(0.0, -m) for n, m in margins.items() if names is None or n in names)
-
-        search = {"maxfev": DIAGNOSIS_EVALUATIONS, "xatol": 1e-4, "fatol": 1e-6}
-        together = minimize(violation, x, method="Nelder-Mead", options=search)
-        _, margins, units = at(together.x)
+    def diagnosed(
+        self, x: np.ndarray, together: dict[str, float], progress: Progress = None
+    ) -> DesignResult:
+        """The closest law ``x`` of the elastic problem, judged, with each binding requirement's
+        violation together (``together``: scaled slacks) and alone, in its own units."""
+        units = self.evaluator(self.req)(x)[2]
         bindings = []
-        for name in [n for n, m in margins.items() if m < 0]:
-            alone = minimize(
-                lambda x, name=name: violation(x, {name}),
-                together.x,
-                method="Nelder-Mead",
-                options=search,
-            )
-            least = -min(0.0, at(alone.x)[1][name])
-            bindings.append(Binding(name, -margins[name] * units[name], least * units[name]))
-        result = self.judged(self.theta_of(together.x), "infeasible", 0.0)
+        for name in [n for n, s in together.items() if s > OUTSIDE]:
+            tell(progress, 0.9, f"least violation of {name} alone")
+            weights = dict.fromkeys(together, OTHERS_FREE) | {name: 1.0}
+            _, alone, _ = self.optimise(x, self.req, weights, progress)
+            bindings.append(Binding(name, together[name] * units[name], alone[name] * units[name]))
+        result = self.judged(self.theta_of(x), "infeasible", 0.0)
         result.bindings = bindings
+        tell(progress, 1.0, result.status)
         return result
 
 
