@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from spool_runs import spool_hedgepeth_case
 
 from workbench.errors import InputError
 from workbench.laws import make_law
@@ -170,19 +171,7 @@ def test_spool_model_with_locked_length_is_the_straight_arm_model():
 
 
 def test_spool_hedgepeth_deploys_to_full_length_and_tracks_the_rate_schedule():
-    data = {
-        "model": {"kind": "spool-coiled"},
-        "law": {
-            "name": "spool-hedgepeth",
-            "torque_max": 500.0,
-            "release_time": 60.0,
-            "ramp_time": 5.0,
-            "slow_rate": 0.3,
-            "fast_rate": 1.5,
-            "rate_gain": 2.0,
-        },
-        "simulation": {"t_end": 400.0},
-    }
+    data = spool_hedgepeth_case(rate_gain=2.0)
     result = load_case(data).run()
     assert result.status == "ok" and "fully deployed" in result.message
     assert result.states["L"][-1] == pytest.approx(WebParameters().max_length_value, rel=1e-9)

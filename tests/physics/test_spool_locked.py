@@ -3,6 +3,7 @@ after it, judged at t_f."""
 
 import numpy as np
 import pytest
+from spool_runs import spool_hedgepeth_case
 
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
@@ -11,20 +12,8 @@ from workbench.spinweb.models import SPOOL_COILED
 from workbench.spinweb.requirements import case_requirements, evaluate, trajectory_of_simulation
 from workbench.spinweb.spool_locked import LOCKED, continue_locked, deployment_time
 
-#: The spool-hedgepeth deployment of tests/physics/test_spinweb_simulation.py: fully out at
-#: t = 78.70 s, the torque off from 65 s, so H and E are constant after the lock.
-CASE = {
-    "model": {"kind": "spool-coiled"},
-    "law": {
-        "name": "spool-hedgepeth",
-        "torque_max": 500.0,
-        "release_time": 60.0,
-        "ramp_time": 5.0,
-        "slow_rate": 0.3,
-        "fast_rate": 1.5,
-    },
-    "simulation": {"t_end": 400.0},
-}
+#: Fully out at t = 78.70 s with the torque off from 65 s: H and E are constant after the lock.
+CASE = spool_hedgepeth_case()
 
 
 @pytest.fixture(scope="module")
