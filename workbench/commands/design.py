@@ -9,10 +9,10 @@ import typer
 from rich.console import Console
 
 from workbench.commands.exits import exit_with, exits_on_error
-from workbench.commands.fit import fit_inputs, print_verdicts
+from workbench.commands.fit import LawOption, TargetArgument, fit_inputs, print_verdicts
 from workbench.commands.output import print_and_exit, print_parameters
 from workbench.errors import InputError
-from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.jobs.launch import DbOption, ForceOption, JsonOption, NoStoreOption, launch
 
 OBJECTIVES = ("effort", "closeness")
 
@@ -32,8 +32,8 @@ def _print(summary: dict) -> None:
 
 
 def design_command(
-    target: Annotated[str, typer.Argument(help="web OCP case (.toml) or the id of a solve run")],
-    law: Annotated[str, typer.Option("--law", help="mk, mk-power, mk-modified or spool")],
+    target: TargetArgument,
+    law: LawOption,
     objective: Annotated[
         str, typer.Option("--objective", help="effort (least ∫M²) or closeness (to the optimum)")
     ] = "effort",
@@ -56,7 +56,7 @@ def design_command(
             "--unconstrained", help="drop the requirements from the design, only judge them"
         ),
     ] = False,
-    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    as_json: JsonOption = False,
     db: DbOption = None,
     no_store: NoStoreOption = False,
     force: ForceOption = False,

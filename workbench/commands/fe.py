@@ -11,7 +11,7 @@ from rich.console import Console
 
 from workbench.commands.exits import exit_with, exits_on_error
 from workbench.commands.settings import parse_settings
-from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.jobs.launch import DbOption, ForceOption, JsonOption, NoStoreOption, launch
 
 from .fit import print_verdicts
 
@@ -24,7 +24,7 @@ def fe_command(
         typer.Option("--set", help="override KEY=VALUE (fe.*, law, parameters; dotted ok)"),
     ] = None,
     t_end: Annotated[float | None, typer.Option("--t-end", help="simulated time [s]")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    as_json: JsonOption = False,
     frames: Annotated[
         Path | None, typer.Option("--frames", help="write a plotly animation (HTML)")
     ] = None,

@@ -11,7 +11,13 @@ from rich.console import Console
 from workbench.commands.exits import exits_on_error
 from workbench.commands.output import print_and_exit, print_parameters
 from workbench.errors import InputError
-from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.jobs.launch import DbOption, ForceOption, JsonOption, NoStoreOption, launch
+
+#: The case or stored solve a law is fitted or designed to, and the law family (fit, design).
+TargetArgument = Annotated[
+    str, typer.Argument(help="web OCP case (.toml) or the id of a solve run")
+]
+LawOption = Annotated[str, typer.Option("--law", help="mk, mk-power, mk-modified or spool")]
 
 
 def fit_inputs(target: str, law: str, mode: str, db: str | None):
@@ -62,12 +68,12 @@ def _print(summary: dict) -> None:
 
 
 def fit_command(
-    target: Annotated[str, typer.Argument(help="web OCP case (.toml) or the id of a solve run")],
-    law: Annotated[str, typer.Option("--law", help="mk, mk-power, mk-modified or spool")],
+    target: TargetArgument,
+    law: LawOption,
     mode: Annotated[
         str, typer.Option("--mode", help="curve (M(ω) fit) or closed-loop (trajectory fit)")
     ] = "closed-loop",
-    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    as_json: JsonOption = False,
     figure: Annotated[
         Path | None, typer.Option("--figure", help="write the law-vs-optimal figure (HTML)")
     ] = None,

@@ -12,7 +12,7 @@ from rich.progress import Progress
 from workbench.commands.exits import exits_on_error
 from workbench.commands.output import print_and_exit
 from workbench.errors import InputError
-from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.jobs.launch import DbOption, ForceOption, JsonOption, NoStoreOption, launch
 
 from .fit import number
 
@@ -70,7 +70,7 @@ def robust_command(
         float | None,
         typer.Option("--target", help="success probability to reach (lower bound; 0.95)"),
     ] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    as_json: JsonOption = False,
     figure: Annotated[
         Path | None, typer.Option("--figure", help="write the margin curves (HTML)")
     ] = None,

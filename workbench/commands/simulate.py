@@ -11,7 +11,7 @@ from rich.console import Console
 
 from workbench.commands.exits import exit_with, exits_on_error
 from workbench.commands.settings import parse_settings
-from workbench.jobs.launch import DbOption, ForceOption, NoStoreOption, launch
+from workbench.jobs.launch import DbOption, ForceOption, JsonOption, NoStoreOption, launch
 
 
 def simulate_command(
@@ -22,9 +22,7 @@ def simulate_command(
         typer.Option("--set", help="override KEY=VALUE (law, parameters, simulation; dotted ok)"),
     ] = None,
     t_end: Annotated[float | None, typer.Option("--t-end", help="end time [s]")] = None,
-    as_json: Annotated[
-        bool, typer.Option("--json", help="print one JSON object on stdout")
-    ] = False,
+    as_json: JsonOption = False,
     csv: Annotated[Path | None, typer.Option("--csv", help="write the time histories")] = None,
     db: DbOption = None,
     no_store: NoStoreOption = False,

@@ -23,6 +23,7 @@ DbOption = Annotated[
     typer.Option("--db", help="store URL (default $WORKBENCH_DB, else sqlite:///workbench.db)"),
 ]
 NoStoreOption = Annotated[bool, typer.Option("--no-store", help="do not store the run")]
+JsonOption = Annotated[bool, typer.Option("--json", help="print one JSON object")]
 ForceOption = Annotated[
     bool, typer.Option("--force", help="recompute even when a finished run has the same key")
 ]
