@@ -10,6 +10,7 @@ import socket
 import statistics
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import urllib.error
@@ -45,7 +46,8 @@ def served_dashboard(store_url: str, workers: int = 2):
     port = free_port()
     command = [sys.executable, "-m", "workbench", "serve", "--port", str(port)]
     command += ["--db", store_url, "--workers", str(workers)]
-    server = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, env=dict(os.environ))
+    log = tempfile.TemporaryFile(mode="w+")  # not a pipe: a full pipe would stall the server
+    server = subprocess.Popen(command, stderr=log, text=True, env=dict(os.environ))
     base = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 180
@@ -56,11 +58,13 @@ def served_dashboard(store_url: str, workers: int = 2):
             except OSError:
                 time.sleep(0.3)
         else:
-            raise AssertionError(f"the server did not start: {server.stderr.read()}")
+            log.seek(0)
+            raise AssertionError(f"the server did not start: {log.read()[-3000:]}")
         yield base, server
     finally:
         server.terminate()
         server.wait(timeout=30)
+        log.close()
 
 
 def dependencies(base: str) -> list[dict]:
@@ -157,4 +161,3 @@ def latency_table(latencies: dict[str, list[float]]) -> list[str]:
             f"p95 {1000 * p95:.0f} ms, max {1000 * ordered[-1]:.0f} ms"
         )
     return lines
-
