@@ -81,7 +81,7 @@ class PasswordCheck:
 
 
 def content_security_policy(script_hashes: Iterable[str]) -> str:
-    scripts = " ".join(["'self'", "'unsafe-eval'", *script_hashes])
+    scripts = " ".join(["'self'", *script_hashes])
     return (
         f"default-src 'self'; script-src {scripts}; style-src 'self' 'unsafe-inline'; "
         "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; "

@@ -8,7 +8,7 @@ import inspect
 import json
 
 import pytest
-from hostile import YOYO, cli
+from hostile import WEB_CASE1, YOYO, cli
 from sqlalchemy import create_engine, text
 
 from workbench.errors import InputError
@@ -91,3 +91,5 @@ def test_no_dashboard_input_names_a_file_on_the_server(dashboard):
     assert error is not None and "[law].file" in str(error) and "server" in str(error)
     record = run_job("simulate", data, {}, files=False)
     assert record.status == "invalid" and "[law].file" in record.message
+    design = run_job("design", WEB_CASE1, {"fe_case": "/etc/passwd"}, files=False)
+    assert design.status == "invalid" and "options.fe_case: names a file" in design.message

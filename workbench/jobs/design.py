@@ -39,6 +39,8 @@ OPTIONS = {
 }
 #: ``execute`` takes ``store_url=`` (the store that holds ``solve_run_id``).
 READS_STORE = True
+#: Options that may name a file on this machine (refused for cases from the dashboard).
+FILE_OPTIONS = ("fe_case",)
 
 
 def _design_options(settings: dict):

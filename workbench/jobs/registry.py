@@ -7,6 +7,8 @@ raising InputError; the batch runner checks sweep points with it before submitti
 ``normalise(case, source)`` (make the case dict self-contained, e.g. read a torque table file).
 A module whose ``execute`` reads stored runs sets ``READS_STORE = True`` and gets the store URL
 as ``store_url=``, never as an option (a URL may carry a password; options are keyed and stored).
+Options that may name a file on this machine are listed in its ``FILE_OPTIONS``; with
+``files=False`` (the dashboard) such an option given as a path is refused.
 
 The case and the options are run, keyed and stored as :func:`workbench.numbers.case_json` makes
 them: a NaN is an InputError, ±inf stays "inf"/"-inf"; nothing is dropped before validation.
@@ -67,6 +69,17 @@ def job_inputs(
         refuse_file_references(data, source)
     normalise = getattr(job_module(kind), "normalise", None)
     return (normalise(data, source) if normalise else data), source
+
+
+def refuse_file_options(module: ModuleType, options: Mapping[str, Any], kind: str) -> None:
+    """InputError for an option of ``FILE_OPTIONS`` given as a path (``files=False``)."""
+    for name in getattr(module, "FILE_OPTIONS", ()):
+        if isinstance(options.get(name), str):
+            raise InputError(
+                f"{kind} options.{name}",
+                "names a file on the server",
+                "give the case itself as a JSON object",
+            )
 
 
 def job_options(options: Mapping[str, Any] | None, kind: str) -> dict:
@@ -131,6 +144,8 @@ def execute_job(
         options = job_options(options, kind)
         data, source = job_inputs(kind, case, source, files)
         module = job_module(kind)
+        if not files:
+            refuse_file_options(module, options, kind)
         if getattr(module, "READS_STORE", False):
             extra["store_url"] = store_url
         if hasattr(module, "execute"):
