@@ -5,13 +5,16 @@ input (exit 3)."""
 
 from __future__ import annotations
 
+import json
 import os
 
 import pytest
 from hostile import BRACHISTOCHRONE, YOYO, assert_one_line_error, cli
+from served import upload_body
 
 from workbench.errors import InputError, JobCrashed, StoreError, SystemFailure
 from workbench.store import open_store
+from workbench.tomlfile import read_toml
 
 #: Each command that reads a case file, with the options it needs besides the case.
 READERS = [
@@ -97,3 +100,29 @@ def test_an_output_path_that_is_a_directory_is_one_line(tmp_path):
 def test_store_failures_are_not_bad_input():
     assert issubclass(StoreError, SystemFailure) and not issubclass(StoreError, InputError)
     assert not issubclass(JobCrashed, InputError)
+
+
+def _upload(dashboard, text: str) -> str:
+    client = dashboard[0].server.test_client()
+    dependencies = json.loads(client.get("/_dash-dependencies").data)
+    reply = client.post("/_dash-update-component", json=upload_body(dependencies, text))
+    assert reply.status_code == 200  # never a 500
+    return json.dumps(reply.get_json()["response"]["case-status"]["children"])
+
+
+def test_an_oversize_or_deeply_nested_upload_gets_its_message(dashboard):
+    from app.pages import cases
+
+    assert "max_size" not in repr(cases.layout())  # the browser hands every file over
+    assert "larger than 64 kB" in _upload(dashboard, "x = 1\n" + "#" * 100_000)
+    assert "nested deeper than" in _upload(dashboard, "x = " + "[" * 5000 + "]" * 5000)
+
+
+def test_a_run_page_option_of_the_wrong_type_is_shown_and_not_stored(dashboard):
+    from app.launch import launch_job
+
+    current = {"data": read_toml(BRACHISTOCHRONE), "label": "brachistochrone"}
+    run_id, record = launch_job("solve", current, {"mesh_tol": "abc"}, None)
+    assert run_id is None and record.status == "invalid" and "mesh_tol" in record.message
+    assert "ValueError" not in record.message
+    assert open_store(dashboard[1]).count() == 0
