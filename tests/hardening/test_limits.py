@@ -120,3 +120,17 @@ def test_dashboard_validation_has_a_time_and_a_memory_budget():
     table["law"] = {"name": "tabulated", "times": samples, "torques": [0.0] * len(samples)}
     starved = validate_bounded(table, memory=16 * 2**20)
     assert starved is not None and "needs more than 16 MiB" in str(starved)
+
+
+def test_while_a_case_is_validated_the_page_says_validating(dashboard):
+    import json
+
+    client = dashboard[0].server.test_client()
+    dependencies = json.loads(client.get("/_dash-dependencies").data)
+    validating = [d for d in dependencies if "case-status.children" in d["output"]]
+    assert len(validating) == 2  # choosing or uploading a case, and editing a field
+    for callback in validating:
+        running = callback["running"]
+        assert running["running"]["case-validating.children"] == "validating…"
+        assert running["running"]["case-status.style"] == {"display": "none"}  # no stale "valid"
+        assert running["runningOff"]["case-validating.children"] == ""
