@@ -127,3 +127,13 @@ def test_a_sweep_value_that_is_not_finite_is_named(tmp_path):
     with pytest.raises(InputError, match="finite|NaN") as error:
         load_sweep(sweep)
     assert "axis" in str(error.value)
+
+
+def test_an_infinite_law_parameter_is_named_as_not_finite():
+    from workbench.tomlfile import read_toml as read
+
+    data = read(BRACHISTOCHRONE.parents[1] / "cases" / "web-mk.toml")
+    data["law"]["torque_max"] = math.inf
+    record = run_job("simulate", data, {})
+    assert record.status == "invalid"
+    assert record.message == "law.torque_max: must be finite (got inf)"

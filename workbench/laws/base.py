@@ -16,6 +16,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from workbench.errors import InputError
+from workbench.numbers import infinity
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,8 @@ def check_positive(where: str, **values: Any) -> None:
 
 def as_number(where: str, value: Any) -> float:
     """A user value as float, InputError if it is not a real number."""
+    if infinity(value) is not None:  # an infinity as the job layer writes it ("inf")
+        value = infinity(value)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(where, f"expected a number, got {value!r}")
     if not math.isfinite(value):
