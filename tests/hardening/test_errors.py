@@ -126,3 +126,20 @@ def test_a_run_page_option_of_the_wrong_type_is_shown_and_not_stored(dashboard):
     assert run_id is None and record.status == "invalid" and "mesh_tol" in record.message
     assert "ValueError" not in record.message
     assert open_store(dashboard[1]).count() == 0
+
+
+def test_a_full_disk_when_the_store_opens_is_a_system_failure(tmp_path, monkeypatch):
+    import sqlite3
+
+    from sqlalchemy.exc import OperationalError
+
+    from workbench.store import engine
+
+    def full(_engine):
+        raise OperationalError(
+            "CREATE TABLE", {}, sqlite3.OperationalError("database or disk is full")
+        )
+
+    monkeypatch.setattr(engine, "migrate", full)
+    result, _ = cli("runs", "--db", f"sqlite:///{tmp_path / 'runs.db'}")
+    assert_one_line_error(result, 3, "disk full", "free disk space")

@@ -21,7 +21,7 @@ from sqlalchemy import Engine, create_engine, event, text
 from sqlalchemy.engine import make_url
 from sqlalchemy.exc import ArgumentError, DBAPIError, NoSuchModuleError
 
-from workbench.errors import InputError
+from workbench.errors import InputError, StoreError
 
 DEFAULT_URL = "sqlite:///workbench.db"
 ENVIRONMENT = "WORKBENCH_DB"
@@ -31,6 +31,8 @@ SQLITE_BUSY_MS = 60_000
 MIGRATION_LOCK = 7_246_013
 #: Execution option marking a read-only connection (SQLite then begins without the write lock).
 READ_ONLY = "workbench_read_only"
+#: What the drivers say when the disk is full (a system failure, not bad input).
+DISK_FULL = ("disk is full", "no space left", "could not extend file", "disk full")
 
 
 def resolve_url(url: str | None = None) -> str:
@@ -102,6 +104,9 @@ def connect_engine(url: str | None = None) -> Engine:
         migrate(engine)
     except DBAPIError as error:
         engine.dispose()
+        text = first_line(error.orig)
+        if any(marker in text.lower() for marker in DISK_FULL):
+            raise StoreError(where, f"disk full ({text})", "free disk space") from None
         raise InputError(
             where,
             f"cannot open the database ({first_line(error.orig)})",

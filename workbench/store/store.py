@@ -20,7 +20,14 @@ from sqlalchemy.exc import DBAPIError
 
 from workbench.errors import InputError, StoreError
 
-from .engine import READ_ONLY, connect_engine, first_line, make_url_text, mask_passwords
+from .engine import (
+    DISK_FULL,
+    READ_ONLY,
+    connect_engine,
+    first_line,
+    make_url_text,
+    mask_passwords,
+)
 from .frames import FORMAT, frame_to_parquet, parquet_to_frame
 from .keys import content_hash, json_safe, run_key, software_version
 from .record import RUN_KINDS, RunRecord
@@ -36,7 +43,6 @@ ORDER_COLUMNS = {
     "case_name": RunRow.case_name,
     "run_id": RunRow.id,
 }
-DISK_FULL = ("disk is full", "no space left", "could not extend file", "disk full")
 
 
 def _write_error(error: DBAPIError, url: str) -> StoreError:
