@@ -98,4 +98,6 @@ def register(app: typer.Typer) -> None:
         if result.reused:
             output.print(f"{result.reused} runs reused from the store (--force recomputes)")
         url = db or os.environ.get("WORKBENCH_DB") or "sqlite:///workbench.db"
-        output.print(f"open the dashboard: workbench serve --db {url}")
+        from workbench.store.engine import make_url_text
+
+        output.print(f"open the dashboard: workbench serve --db {make_url_text(url)}")
