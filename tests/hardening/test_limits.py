@@ -134,3 +134,14 @@ def test_while_a_case_is_validated_the_page_says_validating(dashboard):
         assert running["running"]["case-validating.children"] == "validating…"
         assert running["running"]["case-status.style"] == {"display": "none"}  # no stale "valid"
         assert running["runningOff"]["case-validating.children"] == ""
+
+
+def test_a_mesh_too_large_to_build_is_refused_when_the_case_is_loaded():
+    data = copy.deepcopy(BASE)
+    data["phase"][0].update(segments=150, nodes=MAX_NODES_PER_SEGMENT)  # 14,851 nodes
+    with pytest.raises(InputError, match="GiB, above the limit of 1 GiB"):
+        load_case(data, "case")  # the CLI, the API and the dashboard's validation alike
+    web = read_toml(WEB_CASE1)
+    web["ocp"]["coil_off_mesh"] = {"segments": 150, "nodes": MAX_NODES_PER_SEGMENT}
+    with pytest.raises(InputError, match=r"\[ocp\].coil_off_mesh: the NLP"):
+        load_case(web, "case")

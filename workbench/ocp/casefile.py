@@ -24,7 +24,7 @@ from workbench.numbers import Bound as BoundValue
 from workbench.numbers import infinity
 from workbench.ocp.model import Bound, Constraint, Mesh, Phase, PhaseTime, Problem, Variable
 from workbench.ocp.parse import parse_expression
-from workbench.ps.mesh_solve import SolveOptions
+from workbench.ps.mesh_solve import SolveOptions, check_nlp_size
 from workbench.ps.solution import MeshIteration, Solution
 from workbench.ps.solve import solve
 
@@ -390,4 +390,9 @@ def benchmark_case(data: dict[str, Any], source: str = "case") -> BenchmarkCase:
         spec = CaseSpec.model_validate(data)
     except ValidationError as error:
         raise input_error_from(error, source, separator=": ") from None
-    return BenchmarkCase(_Builder(spec, source).build(), spec)
+    problem = _Builder(spec, source).build()
+    try:
+        check_nlp_size(problem)  # a mesh too large to build is bad input, found before solving
+    except InputError as error:
+        raise InputError(f"{source}: phase", error.problem, error.fix) from None
+    return BenchmarkCase(problem, spec)

@@ -99,26 +99,30 @@ def nlp_size(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -> tupl
     return variables, nonzeros
 
 
-def check_nlp_size(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -> None:
-    """InputError when the NLP would exceed :data:`~workbench.limits.MAX_NLP_BYTES` or its mesh
-    :data:`~workbench.limits.MAX_TOTAL_NODES` nodes, checked before anything is built."""
+def nlp_too_large(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -> str | None:
+    """Why the NLP on ``meshes`` is too large to build (over
+    :data:`~workbench.limits.MAX_TOTAL_NODES` nodes or an estimated
+    :data:`~workbench.limits.MAX_NLP_BYTES`), or None; from the mesh alone."""
     meshes = dict(meshes or {})
     nodes = sum(meshes.get(p.name, p.mesh).total_nodes for p in problem.phases)
     if nodes > MAX_TOTAL_NODES:
-        raise InputError(
-            "mesh",
-            f"{nodes} nodes, above the limit of {MAX_TOTAL_NODES}",
-            "use fewer segments or nodes per segment",
-        )
+        return f"{nodes} nodes, above the limit of {MAX_TOTAL_NODES}"
     variables, nonzeros = nlp_size(problem, meshes)
     estimate = nonzeros * BYTES_PER_NONZERO
     if estimate > MAX_NLP_BYTES:
-        raise InputError(
-            "mesh",
+        return (
             f"the NLP ({variables} variables, {nonzeros} Jacobian nonzeros) needs about "
-            f"{estimate / 2**30:.1f} GiB, above the limit of {MAX_NLP_BYTES / 2**30:.0f} GiB",
-            "use fewer or smaller segments",
+            f"{estimate / 2**30:.1f} GiB, above the limit of {MAX_NLP_BYTES / 2**30:.0f} GiB"
         )
+    return None
+
+
+def check_nlp_size(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -> None:
+    """InputError when the NLP of the given (initial) meshes is too large
+    (:func:`nlp_too_large`), checked before anything is built."""
+    reason = nlp_too_large(problem, meshes)
+    if reason is not None:
+        raise InputError("mesh", reason, "use fewer or smaller segments")
 
 
 def solve_on_mesh(
@@ -136,7 +140,6 @@ def solve_on_mesh(
     """
     max_seconds = options.max_seconds if max_seconds is None else max_seconds
     start = time.perf_counter()
-    check_nlp_size(problem, meshes)
     tr = Transcription(problem, meshes)
     guesses = phase_guesses(problem, options.guess, previous)
     values0 = initial_values(tr, guesses, previous.parameters if previous else None)

@@ -34,7 +34,7 @@ from workbench.ocp.model import Mesh, Problem
 from workbench.ps.bound_check import segment_violations
 from workbench.ps.error_estimate import segment_errors
 from workbench.ps.lgl import lgl_rule
-from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.ps.mesh_solve import SolveOptions, nlp_too_large, solve_on_mesh
 from workbench.ps.solution import MeshIteration, PhaseSolution, Solution
 from workbench.ps.verify import verify
 
@@ -340,6 +340,9 @@ def refine(
             name: (solution.phase(name).mesh, found.errors[name]) for name in found.errors
         }
         limit = mesh_limit_message(meshes, options, max_error)
+        too_large = nlp_too_large(problem, meshes)
+        if limit is None and too_large is not None:
+            limit = f"mesh limit reached: the next mesh is too large ({too_large})"
         if limit is not None:
             outcome = ("not_converged", limit)
             break

@@ -27,7 +27,7 @@ import numpy as np
 
 from workbench.errors import InputError
 from workbench.ocp.casefile import OCPCase, SolverSpec
-from workbench.ps.mesh_solve import SolveOptions
+from workbench.ps.mesh_solve import SolveOptions, check_nlp_size
 from workbench.ps.solution import MeshIteration, Solution
 
 from .cases import CaseSection, _validated, model_section_from_table
@@ -108,6 +108,14 @@ def switching_violation(solution: Solution, torque_bound: float) -> float | None
     return float(breaches.max() / scale) if breaches.size else 0.0
 
 
+def _check_size(problem, source: str, field: str) -> None:
+    """InputError naming the mesh when its NLP would be too large to build."""
+    try:
+        check_nlp_size(problem)
+    except InputError as error:
+        raise InputError(f"{source}: {field}", error.problem, error.fix) from None
+
+
 def web_ocp_case(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | SpoolOCPCase:
     """Validate a parsed web or spool OCP case (the ``[model]`` kind picks which) and build its
     problem with the simulated first guess."""
@@ -129,8 +137,11 @@ def web_ocp_case(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | 
     except InputError as error:
         raise InputError(f"{source}: {error.where}", error.problem, error.fix) from None
     if model.kind == "spool-coiled":
-        return build_spool_case(meta.name or "spool", parameters, ocp, solver)
+        spool = build_spool_case(meta.name or "spool", parameters, ocp, solver)
+        _check_size(spool.problem, source, "[ocp].mesh")
+        return spool
     problem = web_ocp(parameters, ocp, meta.name or "web")
+    _check_size(problem, source, "[ocp].coil_off_mesh")
     simulation = guess_simulation(parameters, ocp)
     if simulation.straight_time is None:
         raise InputError(
