@@ -3,6 +3,9 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# Keep the compiled bytecode and pytest's rewritten test modules between runs (some machines set
+# PYTHONDONTWRITEBYTECODE): a second `make test-fast` then skips about 8 s of compiling.
+unexport PYTHONDONTWRITEBYTECODE
 
 .PHONY: setup demo test test-fast lint bench clean
 
