@@ -320,6 +320,27 @@ class Verdicts:
         return pd.DataFrame(rows)
 
 
+class Judged:
+    """A result whose status and success are those of its verdicts (``judged``, default the
+    ``verdicts`` attribute): "pass" exactly when every measured requirement holds."""
+
+    @property
+    def judged(self) -> Verdicts:
+        return self.verdicts
+
+    @property
+    def status(self) -> Verdict:
+        return self.judged.status
+
+    @property
+    def passed(self) -> bool:
+        return self.judged.passed
+
+    @property
+    def success(self) -> bool:
+        return self.judged.passed
+
+
 def _judge(
     name: str,
     description: str,

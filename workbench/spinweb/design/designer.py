@@ -33,6 +33,7 @@ from workbench.ps.solution import Solution
 from workbench.ps.solve import solve
 from workbench.sim.result import SimulationResult
 from workbench.spinweb.requirements import (
+    Judged,
     Requirements,
     Verdicts,
     evaluate,
@@ -83,7 +84,7 @@ class Binding:
 
 
 @dataclass
-class DesignResult:
+class DesignResult(Judged):
     """A designed law: parameters, pass/fail verdicts of its confirming run, and evidence."""
 
     law: str
@@ -101,14 +102,6 @@ class DesignResult:
     timings: dict[str, float] = field(default_factory=dict)
     #: The closed-loop OCP solution behind the design (None when it failed).
     solution: Solution | None = None
-
-    @property
-    def status(self) -> str:
-        return self.verdicts.status
-
-    @property
-    def success(self) -> bool:
-        return self.verdicts.passed
 
     @property
     def message(self) -> str:

@@ -26,6 +26,7 @@ from workbench.sim.result import SimulationResult
 from workbench.spinweb.case import case_data, load_case
 from workbench.spinweb.fe.run import run_case
 from workbench.spinweb.requirements import (
+    Judged,
     Requirements,
     Verdicts,
     evaluate,
@@ -61,7 +62,7 @@ class FERun:
 
 
 @dataclass
-class FECorrection:
+class FECorrection(Judged):
     """The analytical design, the FE-corrected one, and every FE run between them."""
 
     analytical: DesignResult
@@ -74,17 +75,9 @@ class FECorrection:
         return self.runs[-1].verdicts
 
     @property
-    def passed(self) -> bool:
-        return self.final_verdicts.passed
-
-    @property
-    def status(self) -> str:
-        """The last FE run's verdict, "pass" or "fail"."""
-        return self.final_verdicts.status
-
-    @property
-    def success(self) -> bool:
-        return self.passed
+    def judged(self) -> Verdicts:
+        """Status and success are the last FE run's verdict."""
+        return self.final_verdicts
 
     @property
     def message(self) -> str:
