@@ -57,7 +57,8 @@ class NLPOptions:
     #: interior-point solvers start with a small barrier and push the point little off its bounds.
     near_optimal_start: bool = False
     backend_options: dict[str, Any] = field(default_factory=dict)
-    #: Wall-clock budget of this solve [s] (IPOPT ``max_wall_time``); None: no budget.
+    #: Time budget of this solve [s] (IPOPT ``max_wall_time``, ``max_cpu_time`` for the system
+    #: IPOPT of cyipopt and pyomo); None: no budget.
     max_seconds: float | None = None
 
 

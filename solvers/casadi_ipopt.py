@@ -32,7 +32,9 @@ class CasadiIpopt(Backend):
     def unavailable_reason(self) -> str | None:
         return None
 
-    def ipopt_options(self, options: NLPOptions) -> dict:
+    def ipopt_options(self, options: NLPOptions, budget: str = "max_wall_time") -> dict:
+        """IPOPT's options for ``options``; the time budget goes into ``budget`` (the system
+        IPOPT of cyipopt and pyomo predates ``max_wall_time`` and takes ``max_cpu_time``)."""
         ipopt = {
             "tol": options.nlp_tol,
             "max_iter": options.max_iterations,
@@ -41,7 +43,7 @@ class CasadiIpopt(Backend):
             "linear_solver": "mumps",
         }
         if options.max_seconds is not None:
-            ipopt["max_wall_time"] = max(float(options.max_seconds), 1e-3)
+            ipopt[budget] = max(float(options.max_seconds), 1e-3)
         if options.near_optimal_start:
             # Measured on web case 1: IPOPT iterations per refinement pass 26-35 -> 13-21.
             ipopt.update(mu_init=1e-5, bound_push=1e-6, bound_frac=1e-6)

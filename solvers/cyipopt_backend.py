@@ -79,7 +79,7 @@ class CyIpopt(Backend):
             cl=nlp.lbg,
             cu=nlp.ubg,
         )
-        for key, value in CasadiIpopt().ipopt_options(options).items():
+        for key, value in CasadiIpopt().ipopt_options(options, "max_cpu_time").items():
             problem.add_option(key, value)
         warm = {}
         if options.warm_start and nlp.lam_g0 is not None:

@@ -68,7 +68,7 @@ class PyomoCyIpopt(Backend):
             results = solver.solve(
                 model,
                 tee=options.verbose,
-                options=CasadiIpopt().ipopt_options(options),
+                options=CasadiIpopt().ipopt_options(options, "max_cpu_time"),
                 intermediate_callback=count,
             )
         except Exception as error:  # NL writer or evaluation errors
