@@ -149,14 +149,14 @@ residual_amplitude = 0.1
 """
 
 
-def test_the_spool_law_designed_by_the_command_meets_its_requirements_when_re_simulated(tmp_path):
+def test_the_spool_law_designed_by_the_command_meets_its_requirements_when_re_simulated(
+    spool_case,
+):
     """``design --law spool`` on a spool physics case (its run is the reference); least effort
     puts ω(t_f) on the band's lower edge, 0.99 ω_f.  Measured: M̂ = 531.0 N m, t_r = 145.80 s,
     t_ramp = 1.73 s."""
-    from conftest import SPOOL_CASE
-
-    path = tmp_path / "spool.toml"
-    path.write_text(SPOOL_CASE + SPOOL_REQUIREMENTS)
+    path = spool_case
+    path.write_text(path.read_text() + SPOOL_REQUIREMENTS)
     args = ["design", str(path), "--law", "spool", "--json", "--no-store"]
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 0, result.output
