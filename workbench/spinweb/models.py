@@ -138,6 +138,9 @@ def _spool_outputs(x, u, p, m):
     return {"length": x[3], "tension": u[1], "H": momentum, "E": energy}
 
 
+#: The spool run's stop when L reaches L_max (its event detail; :mod:`.spool_locked` reads it).
+FULLY_DEPLOYED = "fully deployed"
+
 SPOOL_COILED = HybridModel(
     name="spool-coiled",
     state_names=("omega", "phi", "phi_dot", "L", "L_dot"),
@@ -146,7 +149,7 @@ SPOOL_COILED = HybridModel(
             name="spool",
             rhs=sc.spool_rhs,
             guards=(
-                Guard("fully deployed", lambda x, p, m: x[3] - p.max_length, +1, status="ok"),
+                Guard(FULLY_DEPLOYED, lambda x, p, m: x[3] - p.max_length, +1, status="ok"),
                 Guard(
                     "reeled in",
                     lambda x, p, m: x[3] - 1e-3 * p.max_length,

@@ -22,7 +22,7 @@ from workbench.sim.options import SimulationOptions
 from workbench.sim.result import SimulationEvent, SimulationResult
 from workbench.sim.simulate import simulate
 
-from .models import HUB_COILED
+from .models import FULLY_DEPLOYED, HUB_COILED
 from .parameters import ModelConstants
 
 #: The regime name of the joined run after the spools have locked.
@@ -76,5 +76,5 @@ def continue_locked(
 
 def deployment_time(run: SimulationResult) -> float:
     """When the spool arms were fully out (the run's "fully deployed" stop); inf if never."""
-    times = [e.t for e in run.events if e.kind == "stop" and "fully deployed" in e.detail]
+    times = [e.t for e in run.events if e.kind == "stop" and e.detail == FULLY_DEPLOYED]
     return times[0] if times else float("inf")
