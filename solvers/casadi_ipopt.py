@@ -41,6 +41,9 @@ class CasadiIpopt(Backend):
             "print_level": 5 if options.verbose else 0,
             "sb": "yes",
             "linear_solver": "mumps",
+            # Bounds hold exactly: IPOPT's default relaxation (1e-8) let omega sit 1e-7 below
+            # omega_min on web case 1's boundary arc and lowered J by 9e-7 relative (issue 20).
+            "bound_relax_factor": 0.0,
         }
         if options.max_seconds is not None:
             ipopt[budget] = max(float(options.max_seconds), 1e-3)

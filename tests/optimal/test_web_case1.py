@@ -34,6 +34,25 @@ def test_case1_is_mesh_converged_and_verified(case1):
     assert abs(last - previous) <= 1e-6 * abs(last)  # the case's objective_tol
 
 
+#: The optimum of the exactly feasible problem, from outside (a separate solver, and this pipeline
+#: at mesh_tol 1e-7 with IPOPT's bound relaxation off: 57554781.97); issue 20, item 6.
+FEASIBLE_OPTIMUM = 57554782.15
+
+
+def test_case1_honours_its_bounds_exactly_and_reaches_the_feasible_optimum(case1):
+    """No bound relaxation: ω ≥ ω_min at every node, M ≥ 0 on the dense (clipped) interpolant,
+    and J the optimum of the exactly feasible problem to the case's objective tolerance (at
+    IPOPT's default relaxation J sat 8.9e-7 below it)."""
+    case, solution = case1
+    for phase in solution.phases:
+        assert phase.states[0].min() >= case.parameters.omega_min - 1e-12
+        torque = phase.interpolate(np.linspace(phase.t0, phase.tf, 20001))[phase.control_names[0]]
+        assert torque.min() >= 0.0
+        assert torque.max() <= case.parameters.torque_bound
+    assert solution.objective == pytest.approx(FEASIBLE_OPTIMUM, rel=1e-7)
+    assert solution.objective > FEASIBLE_OPTIMUM * (1 - 1e-7)
+
+
 def test_torque_minimises_the_hamiltonian_pointwise(case1):
     """Minimum principle: ∂H/∂M = 0 where 0 < M < M_max, ≥ 0 where M = 0 (decoded costates)."""
     case, solution = case1

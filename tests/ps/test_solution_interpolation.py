@@ -60,3 +60,17 @@ def test_unknown_phase_names_the_known_ones():
     assert solution.phase("arc").name == "arc"
     with pytest.raises(KeyError, match="no phase 'coast' in the solution of p; known: arc"):
         solution.phase("coast")
+
+
+def test_control_interpolant_is_clipped_to_its_bounds_between_nodes():
+    """u = (t − 2)² − 0.1 dips to −0.1 at t = 2; with bounds [0, 0.5] the interpolant is the
+    polynomial clipped there (issue 20: the torque polynomial dipped to −1.2 N m between nodes),
+    and the states are left alone."""
+    phase = _phase()
+    t_nodes = _node_times()
+    phase.controls = np.array([(t_nodes - 2.0) ** 2 - 0.1])
+    phase.control_bounds = np.array([[0.0, 0.5]])
+    t = np.linspace(T0, TF, 201)
+    dense = phase.interpolate(t)
+    np.testing.assert_allclose(dense["u"], np.clip((t - 2.0) ** 2 - 0.1, 0.0, 0.5), atol=1e-13)
+    np.testing.assert_allclose(dense["x"], t**3, rtol=1e-13)

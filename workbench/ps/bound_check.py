@@ -28,15 +28,17 @@ def _bounds(problem: Problem, phase_name: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def phase_violations(
-    phase: PhaseSolution, lower: np.ndarray, upper: np.ndarray
+    phase: PhaseSolution, lower: np.ndarray, upper: np.ndarray, controls: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(largest excursion, phase fraction where it occurs) for each segment."""
+    """(largest excursion, phase fraction where it occurs) for each segment, of the states'
+    polynomials (or, with ``controls``, the controls')."""
     worst = np.zeros(phase.mesh.segments)
     where = np.zeros(phase.mesh.segments)
+    node_values = phase.controls if controls else phase.states
     for k, degree in enumerate(phase.mesh.degrees):
         tau = np.linspace(-1.0, 1.0, SAMPLES_PER_NODE * (degree + 1))
         values = (
-            phase.states[:, phase.segment_nodes[k]] @ lgl_rule(degree).interpolation_matrix(tau).T
+            node_values[:, phase.segment_nodes[k]] @ lgl_rule(degree).interpolation_matrix(tau).T
         )
         excursion = np.maximum(lower[:, None] - values, values - upper[:, None])
         column = np.max(excursion, axis=0)
@@ -45,6 +47,31 @@ def phase_violations(
         a, b = phase.mesh.fractions[k], phase.mesh.fractions[k + 1]
         where[k] = a + (b - a) * (tau[i] + 1.0) / 2.0
     return worst, where
+
+
+#: A control overshooting its bound by less than this share of its range is leaving the bound
+#: with a kink (web case 1's torque at t = 2.85 s: -1.2 N m of 50 kN m); a larger overshoot is
+#: the Gibbs ringing of a jump (bang-bang thrust), which splitting at the peak does not resolve
+#: (the moon lander's final mass moved from 6.9e-7 to 1.5e-6 off its semi-analytic value).
+KINK_OVERSHOOT = 1e-3
+
+
+def control_junctions(solution: Solution) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per phase and segment, how far the controls' polynomials leave their bounds between the
+    nodes, and where, for kinked junctions (overshoot below ``KINK_OVERSHOOT`` of the control's
+    range): the interpolant is clipped there, and refinement splits the segment at that point."""
+    found = {}
+    for phase in solution.phases:
+        none = (np.zeros(phase.mesh.segments), np.zeros(phase.mesh.segments))
+        bounds = phase.control_bounds
+        if bounds is None or not len(bounds):
+            found[phase.name] = none
+            continue
+        worst, where = phase_violations(phase, bounds[:, 0], bounds[:, 1], controls=True)
+        spans = np.where(np.isfinite(bounds[:, 1] - bounds[:, 0]), bounds[:, 1] - bounds[:, 0], 0)
+        span = max(float(np.max(spans)), float(np.max(np.abs(phase.controls))), 1e-300)
+        found[phase.name] = (np.where(worst < KINK_OVERSHOOT * span, worst, 0.0), where)
+    return found
 
 
 def segment_violations(

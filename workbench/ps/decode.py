@@ -38,6 +38,9 @@ def decode_phase(
         states=values[layout.x_index],
         controls=values[layout.u_index],
         segment_nodes=layout.geometry.segment_nodes,
+        control_bounds=np.array(
+            [[var.bound.lower, var.bound.upper] for var in phase.controls.values()]
+        ).reshape(-1, 2),
     )
     if lam_g is not None and phase.states:
         solution.costates = _costates(tr, layout, lam_g)

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.polynomial import legendre
 
 from workbench.ocp.model import Mesh, Problem
-from workbench.ps.bound_check import segment_violations
+from workbench.ps.bound_check import control_junctions, segment_violations
 from workbench.ps.error_estimate import segment_errors
 from workbench.ps.lgl import lgl_rule
 from workbench.ps.mesh_solve import SolveOptions, nlp_too_large, solve_on_mesh
@@ -80,18 +80,23 @@ def refine_mesh(
     tol: float | None = None,
     violations: tuple[np.ndarray, np.ndarray] | None = None,
     stalled: frozenset[int] = frozenset(),
+    junctions: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Mesh:
     """The next mesh of one phase given its segment errors (tolerance ``options.mesh_tol``),
-    its bound excursions (:func:`~workbench.ps.bound_check.phase_violations`) and the segments
-    whose p-refinement stalled (:func:`stalled_segments`)."""
+    its bound excursions (:func:`~workbench.ps.bound_check.phase_violations`), the segments
+    whose p-refinement stalled (:func:`stalled_segments`) and its control junctions
+    (:func:`~workbench.ps.bound_check.control_junctions`: a segment over tolerance with a
+    control leaving its bound inside is split there)."""
     mesh = phase.mesh
     tol = options.mesh_tol if tol is None else tol
     fractions, degrees = [mesh.fractions[0]], []
     for k, degree in enumerate(mesh.degrees):
         a, b = mesh.fractions[k], mesh.fractions[k + 1]
         error = errors[k]
-        if violations is not None and violations[0][k] > tol:
-            split = min(max(violations[1][k], a + 0.1 * (b - a)), b - 0.1 * (b - a))
+        junction = junctions is not None and error > tol and junctions[0][k] > 0
+        if junction or (violations is not None and violations[0][k] > tol):
+            at = junctions[1][k] if junction else violations[1][k]
+            split = min(max(at, a + 0.1 * (b - a)), b - 0.1 * (b - a))
             fractions.extend([split, b])
             degrees.extend([degree, degree])
             continue
@@ -170,15 +175,21 @@ def verified(problem: Problem, solution: Solution, options: SolveOptions) -> boo
 
 @dataclass(frozen=True)
 class PassErrors:
-    """One pass's per-phase segment errors (:func:`~workbench.ps.error_estimate.segment_errors`)
-    and bound excursions (:func:`~workbench.ps.bound_check.segment_violations`)."""
+    """One pass's per-phase segment errors (:func:`~workbench.ps.error_estimate.segment_errors`),
+    bound excursions (:func:`~workbench.ps.bound_check.segment_violations`) and control
+    junctions (:func:`~workbench.ps.bound_check.control_junctions`)."""
 
     errors: dict[str, np.ndarray]
     violations: dict[str, tuple[np.ndarray, np.ndarray]]
+    junctions: dict[str, tuple[np.ndarray, np.ndarray]]
 
     @classmethod
     def of(cls, problem: Problem, solution: Solution) -> PassErrors:
-        return cls(segment_errors(problem, solution), segment_violations(problem, solution))
+        return cls(
+            segment_errors(problem, solution),
+            segment_violations(problem, solution),
+            control_junctions(solution),
+        )
 
     @property
     def max_error(self) -> float:
@@ -214,6 +225,7 @@ def next_meshes(
             found.errors[name],
             options,
             violations=found.violations[name],
+            junctions=found.junctions[name],
             stalled=stalled_segments(
                 solution.phase(name).mesh, found.errors[name], previous.get(name)
             ),
@@ -290,6 +302,18 @@ def _finish(
     return solution
 
 
+def first_meshes(
+    problem: Problem, options: SolveOptions, previous: Solution | None
+) -> dict[str, Mesh]:
+    """The first pass's meshes: the problem's own, or with ``options.mesh_from_previous`` the
+    ``previous`` solution's final ones (for the phases it has)."""
+    meshes = {phase.name: phase.mesh for phase in problem.phases}
+    if options.mesh_from_previous and previous is not None:
+        found = {phase.name: phase.mesh for phase in previous.phases}
+        meshes = {name: found.get(name, mesh) for name, mesh in meshes.items()}
+    return meshes
+
+
 def refine(
     problem: Problem,
     options: SolveOptions,
@@ -300,7 +324,7 @@ def refine(
 
     ``progress`` is called with each pass's :class:`MeshIteration` (for progress displays).
     """
-    meshes = {phase.name: phase.mesh for phase in problem.phases}
+    meshes = first_meshes(problem, options, previous)
     history: list[MeshIteration] = []
     totals = _Totals()
     last_errors: dict[str, tuple[Mesh, np.ndarray]] = {}

@@ -39,6 +39,9 @@ class PhaseSolution:
     switching: np.ndarray | None = None
     #: |L| + Σ_i |λ_i f_i| at the nodes: the size of the terms H sums.
     hamiltonian_terms: np.ndarray | None = None
+    #: Lower and upper bound of each control, shape (n_controls, 2); the interpolants are
+    #: clipped to them (a polynomial through node values on a bound dips past it between nodes).
+    control_bounds: np.ndarray | None = None
 
     @property
     def node_time(self) -> np.ndarray:
@@ -60,8 +63,8 @@ class PhaseSolution:
     def interpolate(self, t: np.ndarray | float) -> dict[str, np.ndarray]:
         """States, controls and, when estimated, costates (``costate_<state>``) at times ``t``,
         each from its segment's Lagrange polynomial through the LGL node values (barycentric
-        form, :func:`~workbench.ps.lgl.barycentric_matrix`).  Times outside [t0, tf] by more
-        than rounding raise InputError."""
+        form, :func:`~workbench.ps.lgl.barycentric_matrix`), controls clipped to their bounds.
+        Times outside [t0, tf] by more than rounding raise InputError."""
         t = np.atleast_1d(np.asarray(t, float))
         slack = ROUNDING * max(abs(self.t0), abs(self.tf), self.tf - self.t0)
         outside = ~((t >= self.t0 - slack) & (t <= self.tf + slack))
@@ -86,6 +89,10 @@ class PhaseSolution:
             tau = np.clip(2.0 * (s - a) / (b - a) - 1.0, -1.0, 1.0)
             matrix = lgl_rule(self.mesh.degrees[k]).interpolation_matrix(tau)
             out[:, rows] = values[:, self.segment_nodes[k]] @ matrix.T
+        if self.control_bounds is not None:
+            controls = slice(len(self.state_names), len(self.state_names) + len(self.control_names))
+            lower, upper = self.control_bounds[:, :1], self.control_bounds[:, 1:]
+            out[controls] = np.clip(out[controls], lower, upper)
         return {name: out[i] for i, name in enumerate(names)}
 
     def dataframe(self) -> pd.DataFrame:
@@ -138,6 +145,8 @@ class Solution(StatusResult):
     #: Raw primal and dual values in the transcription's ordering (for warm starts).
     values: np.ndarray | None = None
     lam_g: np.ndarray | None = None
+    #: Bound multipliers of the scaled decision vector (for warm starts on the same mesh).
+    lam_z: np.ndarray | None = None
     #: Why an unsolved case failed, one finding per line (e.g. an infeasibility diagnosis).
     diagnosis: list[str] = field(default_factory=list)
 
