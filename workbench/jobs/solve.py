@@ -9,6 +9,7 @@ A warm start passes ``previous=`` a neighbouring :class:`~workbench.ps.solution.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Any
 
 from workbench.errors import InputError, input_error_from
@@ -74,6 +75,8 @@ def execute(
     start = time.perf_counter()
     loaded = load(case, source)
     solver_options = solve_options(loaded, settings, verbose)
+    if previous is not None:  # a sweep neighbour: its final mesh, solution and multipliers
+        solver_options = replace(solver_options, mesh_from_previous=True)
     load_seconds = time.perf_counter() - start
 
     def report(item) -> None:
