@@ -161,13 +161,13 @@ class CaseSpec(_Strict):
 class _Builder:
     """Turns a validated :class:`CaseSpec` into a :class:`Problem`."""
 
-    def __init__(self, spec: CaseSpec, source: str):
+    def __init__(self, spec: CaseSpec | None, source: str):
         self.spec = spec
         self.source = source
         self.constants: dict[str, float] = {}
 
     def where(self, field: str) -> str:
-        return f"{self.source}: {field}"
+        return f"{self.source}: {field}" if self.source else field
 
     def number(
         self, value: Number | None, field: str, default: float | None = None, bound: bool = False
@@ -334,6 +334,18 @@ class _Builder:
                 )
             )
         return phase
+
+
+def constraint_from_spec(
+    expr, item: ConstraintSpec, field: str, constants: dict[str, float]
+) -> Constraint:
+    """The constraint ``lower <= expr <= upper`` of a case-file entry whose bounds are numbers or
+    expressions of ``constants`` (no bound given: ``expr = 0``), for case kinds that build their
+    problem in code and take constraints from the file (the spin-web OCPs); errors name
+    ``field``."""
+    builder = _Builder(None, "")
+    builder.constants = dict(constants)
+    return builder.constraint(expr, item, field)
 
 
 @dataclass

@@ -78,6 +78,10 @@ class Expr:
         """A copy with every endpoint reference replaced by ``fn(ref)``."""
         return self
 
+    def map_symbols(self, fn: Callable[[Symbol], Expr]) -> Expr:
+        """A copy with every plain symbol replaced by ``fn(symbol)``."""
+        return self
+
     def _binary(self, op: str, other: Any, reverse: bool = False) -> Expr:
         other = as_expr(other)
         return Binary(op, other, self) if reverse else Binary(op, self, other)
@@ -127,6 +131,9 @@ class Symbol(Expr):
     def symbols(self):
         return {self.name}
 
+    def map_symbols(self, fn):
+        return fn(self)
+
 
 @dataclass(frozen=True, eq=False)
 class Negate(Expr):
@@ -143,6 +150,9 @@ class Negate(Expr):
 
     def map_endpoints(self, fn):
         return Negate(self.operand.map_endpoints(fn))
+
+    def map_symbols(self, fn):
+        return Negate(self.operand.map_symbols(fn))
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,6 +173,9 @@ class Binary(Expr):
     def map_endpoints(self, fn):
         return Binary(self.op, self.left.map_endpoints(fn), self.right.map_endpoints(fn))
 
+    def map_symbols(self, fn):
+        return Binary(self.op, self.left.map_symbols(fn), self.right.map_symbols(fn))
+
 
 @dataclass(frozen=True, eq=False)
 class Call(Expr):
@@ -181,6 +194,26 @@ class Call(Expr):
 
     def map_endpoints(self, fn):
         return Call(self.function, tuple(a.map_endpoints(fn) for a in self.args))
+
+    def map_symbols(self, fn):
+        return Call(self.function, tuple(a.map_symbols(fn) for a in self.args))
+
+
+@dataclass(frozen=True, eq=False)
+class Formula(Expr):
+    """A named model quantity computed by model code, ``function(env, m)``, from the symbols
+    ``uses`` (e.g. the arm tension nN of a spin-web regime, Eq. 3.19): it lets an expression
+    written over a model's derived quantities evaluate like any other tree."""
+
+    name: str
+    function: Callable[[Mapping[str, Any], MathNamespace], Any]
+    uses: frozenset[str]
+
+    def evaluate(self, env, m):
+        return self.function(env, m)
+
+    def symbols(self):
+        return set(self.uses)
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,9 @@ Sections (unknown ones are errors)::
                   (as physics cases); a spool case's [ocp] is a SpoolOCPSection
     [parameters]  WebParameters entries, numbers or { value, source = "thesis"|"assumption" };
                   omega_min, omega_f, torque_bound and final_time set the OCP's bounds
-    [ocp]         OCPSection: cost = "torque" | "torque-and-rate", rate_weight, free_final_time,
+    [ocp]         OCPSection: lagrange, mayer, [[ocp.path]], [[ocp.boundary]] (expressions,
+                  :mod:`.ocp_terms`) or cost = "torque" | "torque-and-rate" with rate_weight;
+                  torque_rate_bound, free_final_time, final_time_lower/upper,
                   coil_off_mesh / straight_mesh = { segments, nodes, grading }, guess_law, ...
     [solver]      the generic solver defaults (mesh_tol, max_mesh_iterations, ...)
     [requirements] the design requirements (:mod:`workbench.spinweb.requirements`)
@@ -31,7 +33,16 @@ from workbench.ps.mesh_solve import SolveOptions, check_nlp_size
 from workbench.ps.solution import MeshIteration, Solution
 
 from .cases import CaseSection, _validated, model_section_from_table
-from .ocp import COIL_OFF, OCPSection, apply_simulation_guess, guess_simulation, web_ocp
+from .models import MODELS
+from .ocp import (
+    COIL_OFF,
+    REGIMES,
+    OCPSection,
+    apply_simulation_guess,
+    guess_simulation,
+    web_ocp,
+)
+from .ocp_terms import TORQUE, dense_minimum, dense_values, node_values
 from .parameters import WebParameters, web_parameters_from_table
 from .pipeline import solve_web_case
 from .requirements import requirements_from_table
@@ -68,18 +79,28 @@ class WebOCPCase(OCPCase):
         return solve_web_case(self, options, progress, previous=previous)
 
     def summary(self, solution: Solution) -> dict[str, Any]:
-        """Web figures for the JSON summary: switch time, torque peak, dense ω_min, and the
-        minimum-principle check of the torque against its switching function."""
-        dense_omega = []
-        for phase in solution.phases:
-            t = np.linspace(phase.t0, phase.tf, 20 * phase.mesh.total_nodes)
-            dense_omega.append(phase.interpolate(t)["omega"])
+        """Web figures for the JSON summary: switch time, torque peak, dense ω_min, the least
+        arm tension nN (the taut-arm model needs nN ≥ 0) and, for a cost of the torque alone
+        without path constraints, the minimum-principle check of the torque against its
+        switching function."""
+        p = self.parameters.constants()
+        omega_min = min(dense_values(phase)["omega"].min() for phase in solution.phases)
+        checkable = (
+            TORQUE in self.problem.phases[0].controls
+            and self.problem.mayer is None
+            and not any(phase.path for phase in self.problem.phases)
+        )
+        violation = switching_violation(solution, self.parameters.torque_bound)
         return {
             "switch_time": solution.phase(COIL_OFF).tf,
-            "torque_peak": float(max(p.controls[0].max() for p in solution.phases)),
-            "omega_min": float(min(values.min() for values in dense_omega)),
+            "final_time": solution.phases[-1].tf,
+            "torque_peak": float(max(node_values(p, TORQUE).max() for p in solution.phases)),
+            "omega_min": float(omega_min),
             "omega_min_bound": self.parameters.omega_min,
-            "switching_violation": switching_violation(solution, self.parameters.torque_bound),
+            "tension_min": dense_minimum(
+                solution, MODELS["hub-coiled"], REGIMES, (TORQUE,), p, "nN"
+            ),
+            "switching_violation": violation if checkable else None,
         }
 
 
@@ -134,13 +155,15 @@ def web_ocp_case(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | 
         ocp = _validated(section, data.get("ocp", {}), "[ocp]")
         solver = _validated(SolverSpec, data.get("solver", {}), "[solver]")
         requirements_from_table(data.get("requirements"), parameters)
+        if model.kind == "spool-coiled":
+            spool = build_spool_case(meta.name or "spool", parameters, ocp, solver)
+        else:
+            problem = web_ocp(parameters, ocp, meta.name or "web")
     except InputError as error:
         raise InputError(f"{source}: {error.where}", error.problem, error.fix) from None
     if model.kind == "spool-coiled":
-        spool = build_spool_case(meta.name or "spool", parameters, ocp, solver)
         _check_size(spool.problem, source, "[ocp].mesh")
         return spool
-    problem = web_ocp(parameters, ocp, meta.name or "web")
     _check_size(problem, source, "[ocp].coil_off_mesh")
     simulation = guess_simulation(parameters, ocp)
     if simulation.straight_time is None:

@@ -24,7 +24,6 @@ from pydantic import BaseModel, ConfigDict, Field
 from workbench.laws import make_law
 from workbench.mathns import MathNamespace
 from workbench.ocp.casefile import OCPCase, SolverSpec
-from workbench.ocp.expr import Symbol
 from workbench.ocp.model import Problem
 from workbench.ps.solution import Solution
 from workbench.sim.options import SimulationOptions
@@ -33,6 +32,18 @@ from workbench.sim.simulate import simulate
 
 from .models import MODELS, spool_initial_state
 from .ocp import PhaseMesh
+from .ocp_terms import (
+    TORQUE,
+    TORQUE_RATE,
+    BolzaTerms,
+    TermBuilder,
+    dense_minimum,
+    dense_values,
+    node_values,
+    parameter_constants,
+    torque_as_state,
+    torque_rate_series,
+)
 from .parameters import WebParameters
 from .spool_coiled import spool_rhs
 
@@ -53,10 +64,13 @@ class SpoolGuessLaw(BaseModel):
     fast_rate: float = Field(1.0, gt=0)
 
 
-class SpoolOCPSection(BaseModel):
-    """The ``[ocp]`` table of a spool optimal-control case file."""
+#: The cost when a spool case states none (the module docstring's assumption).
+SPOOL_COST = "torque^2 + (hub_radius*tension)^2"
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+class SpoolOCPSection(BolzaTerms):
+    """The ``[ocp]`` table of a spool optimal-control case file (cost and constraints as in
+    :class:`~.ocp_terms.BolzaTerms`; with neither lagrange nor mayer, :data:`SPOOL_COST`)."""
 
     tension_bound: float = Field(2e4, gt=0, description="nN_max [N]")
     phi_bound: float = Field(1.5, gt=0, description="|φ| bound keeping the NLP bounded [rad]")
@@ -64,6 +78,13 @@ class SpoolOCPSection(BaseModel):
     omega_upper: float = Field(10.0, gt=0)
     mesh: PhaseMesh = PhaseMesh(segments=40, nodes=6)
     guess: SpoolGuessLaw = SpoolGuessLaw()
+
+    @property
+    def integrand(self) -> str | None:
+        """The Lagrange integrand: ``lagrange``, or :data:`SPOOL_COST` when no cost is given."""
+        if self.lagrange is None and self.mayer is None:
+            return SPOOL_COST
+        return self.lagrange
 
 
 def _vector_field(p) -> Any:
@@ -80,7 +101,7 @@ def spool_ocp(params: WebParameters, ocp: SpoolOCPSection, name: str = "spool") 
     p = params.constants()
     x0, _ = spool_initial_state(params)
     length_max = float(p.max_length)
-    problem = Problem(name)
+    problem = Problem(name, constants=parameter_constants(params))
     phase = problem.add_phase(DEPLOY, initial_time=0.0, final_time=params.final_time)
     phase.mesh = ocp.mesh.mesh()
     rate = ocp.rate_bound
@@ -89,11 +110,14 @@ def spool_ocp(params: WebParameters, ocp: SpoolOCPSection, name: str = "spool") 
     phase.add_state("phi_dot", -rate, rate, initial=0.0, final=0.0)
     phase.add_state("L", x0[3], length_max, initial=x0[3], final=length_max)
     phase.add_state("L_dot", 0.0, rate, initial=0.0, final=0.0)
-    phase.add_control("torque", 0.0, params.torque_bound)
+    phase.add_control(TORQUE, 0.0, params.torque_bound)
     phase.add_control("tension", 0.0, ocp.tension_bound)
     phase.set_dynamics(_vector_field(p))
-    hub_radius = float(p.hub_radius)
-    phase.set_lagrange(Symbol("torque") ** 2 + (hub_radius * Symbol("tension")) ** 2)
+    if ocp.torque_rate_bound is not None:
+        torque_as_state(phase, ocp.torque_rate_bound, start_at_rest=True)
+    TermBuilder(problem, MODELS["spool-coiled"], {DEPLOY: "spool"}, CONTROLS, p).apply(
+        ocp, ocp.integrand
+    )
     return problem.validate()
 
 
@@ -109,7 +133,9 @@ def apply_spool_guess(problem: Problem, simulation: SimulationResult) -> None:
     """The simulated trajectory as first guess, held at its last state after it ends."""
     t = simulation.t
     series = {name: simulation.states[name] for name in STATES}
-    series["torque"], series["tension"] = simulation.torque, simulation.tension
+    series[TORQUE], series["tension"] = simulation.torque, simulation.tension
+    rate_t, rate = torque_rate_series(t, simulation.torque)
+    series[TORQUE_RATE] = np.interp(t, rate_t, rate)
 
     def trajectory(times: np.ndarray) -> dict[str, np.ndarray]:
         times = np.clip(np.asarray(times, float), t[0], t[-1])
@@ -140,14 +166,18 @@ class SpoolOCPCase(OCPCase):
     }
 
     def summary(self, solution: Solution) -> dict[str, Any]:
-        """Torque and tension peaks and the lowest ω of the dense interpolation."""
+        """Torque and tension peaks, and the lowest ω and spool tension nN of the dense
+        interpolation."""
         phase = solution.phase(DEPLOY)
-        dense = phase.interpolate(np.linspace(phase.t0, phase.tf, 20 * phase.mesh.total_nodes))
+        p = self.parameters.constants()
         return {
-            "torque_peak": float(phase.controls[0].max()),
-            "tension_peak": float(phase.controls[1].max()),
-            "omega_min": float(dense["omega"].min()),
+            "torque_peak": float(node_values(phase, TORQUE).max()),
+            "tension_peak": float(node_values(phase, "tension").max()),
+            "omega_min": float(dense_values(phase)["omega"].min()),
             "omega_min_bound": self.parameters.omega_min,
+            "tension_min": dense_minimum(
+                solution, MODELS["spool-coiled"], {DEPLOY: "spool"}, CONTROLS, p, "nN"
+            ),
         }
 
 
