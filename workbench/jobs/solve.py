@@ -75,7 +75,7 @@ def execute(
     start = time.perf_counter()
     loaded = load(case, source)
     solver_options = solve_options(loaded, settings, verbose)
-    if previous is not None:  # a sweep neighbour: its final mesh, solution and multipliers
+    if previous is not None:  # a sweep neighbour: start on its final mesh from its solution
         solver_options = replace(solver_options, mesh_from_previous=True)
     load_seconds = time.perf_counter() - start
 

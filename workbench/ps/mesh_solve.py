@@ -47,8 +47,9 @@ class SolveOptions:
     min_degree: int = 3
     max_degree: int = 14
     max_seconds: float = DEFAULT_SOLVE_SECONDS
-    #: Start from the ``previous`` solution's meshes (not the problem's first ones) and, on the
-    #: first pass, from its multipliers too: a sweep point from its finished neighbour.
+    #: Start from the ``previous`` solution's meshes, not the problem's first ones (a sweep point
+    #: from its finished neighbour).  Primal only: its multipliers as well (IPOPT warm start,
+    #: mu_init 1e-6) took 307 iterations on case 1's omega_f neighbour against 21 without.
     mesh_from_previous: bool = False
     #: Passed to the backend as is (IPOPT options for ``ipopt``, sqpmethod options for ``sqp``).
     backend_options: dict = field(default_factory=dict)
@@ -128,23 +129,6 @@ def check_nlp_size(problem: Problem, meshes: Mapping[str, Mesh] | None = None) -
         raise InputError("mesh", reason, "use fewer or smaller segments")
 
 
-def same_layout(tr: Transcription, previous: Solution | None) -> bool:
-    """Whether ``previous`` is a solution of an NLP laid out as ``tr`` (same phases and meshes,
-    hence the same decision vector and constraint rows), with its multipliers."""
-    if previous is None or previous.lam_g is None or previous.lam_z is None:
-        return False
-    names = [phase.name for phase in previous.phases]
-    return (
-        names == [layout.phase.name for layout in tr.layouts]
-        and all(
-            phase.mesh == layout.mesh
-            for phase, layout in zip(previous.phases, tr.layouts, strict=True)
-        )
-        and len(previous.lam_z) == tr.nz
-        and len(previous.lam_g) == len(tr.lbg)
-    )
-
-
 def solve_on_mesh(
     problem: Problem,
     options: SolveOptions,
@@ -167,23 +151,19 @@ def solve_on_mesh(
     backend = get_backend(options.solver)
     reason = backend.unavailable_reason()
     nlp = tr.nlp(values0)
-    warm = options.mesh_from_previous and same_layout(tr, previous)
-    if warm:
-        nlp.lam_g0, nlp.lam_z0 = previous.lam_g, previous.lam_z
     nlp_options = NLPOptions(
         max_seconds=max_seconds,
         nlp_tol=options.nlp_tol,
         max_iterations=options.max_iterations,
         verbose=options.verbose,
-        warm_start=warm,
         near_optimal_start=previous is not None and previous.success,
         backend_options=dict(options.backend_options),
     )
     result = backend.unavailable_result(nlp, reason) if reason else backend.solve(nlp, nlp_options)
     if not np.all(np.isfinite(result.z)):
-        values, lam_g, lam_z = values0, None, None
+        values, lam_g = values0, None
     else:
-        values, lam_g, lam_z = tr.to_values(result.z), result.lam_g, result.lam_z
+        values, lam_g = tr.to_values(result.z), result.lam_g
     phases = [decode_phase(tr, layout, values, lam_g) for layout in tr.layouts]
     solution = Solution(
         problem=problem.name,
@@ -198,7 +178,6 @@ def solve_on_mesh(
         parameters={name: float(values[i]) for name, i in tr.parameter_index.items()},
         values=values,
         lam_g=lam_g,
-        lam_z=lam_z,
     )
     if check and lam_g is not None:
         solution.max_defect = verify(problem, solution)

@@ -145,8 +145,6 @@ class Solution(StatusResult):
     #: Raw primal and dual values in the transcription's ordering (for warm starts).
     values: np.ndarray | None = None
     lam_g: np.ndarray | None = None
-    #: Bound multipliers of the scaled decision vector (for warm starts on the same mesh).
-    lam_z: np.ndarray | None = None
     #: Why an unsolved case failed, one finding per line (e.g. an infeasibility diagnosis).
     diagnosis: list[str] = field(default_factory=list)
 

@@ -159,22 +159,28 @@ class Transcription:
         return None if spec.fixed else self._add(spec, Bound(spec.lower, spec.upper))
 
     def _layout(self, phase: Phase, mesh: Mesh) -> PhaseLayout:
+        """Node-major unknowns (all states, then all controls, at node 0, then node 1, ...);
+        the first and last node's state bounds meet the initial and final conditions."""
         t0_index = self._add_time(phase.initial_time)
         tf_index = self._add_time(phase.final_time)
         n_nodes = mesh.total_nodes
-        states, controls = list(phase.states.values()), list(phase.controls.values())
-        x_index = np.empty((len(states), n_nodes), dtype=int)
-        u_index = np.empty((len(controls), n_nodes), dtype=int)
-        for j in range(n_nodes):
-            for i, var in enumerate(states):
-                bound = var.bound
-                if j == 0:
-                    bound = bound.intersect(var.initial)
-                if j == n_nodes - 1:
-                    bound = bound.intersect(var.final)
-                x_index[i, j] = self._add(var, bound)
-            for i, var in enumerate(controls):
-                u_index[i, j] = self._add(var, var.bound)
+        variables = [*phase.states.values(), *phase.controls.values()]
+        width = len(variables)
+        scaling = np.array([variable_scaling(var) for var in variables]).reshape(width, 2)
+        lower = np.array([[var.bound.lower] * n_nodes for var in variables]).reshape(width, -1)
+        upper = np.array([[var.bound.upper] * n_nodes for var in variables]).reshape(width, -1)
+        for i, var in enumerate(phase.states.values()):
+            for j, end in ((0, var.initial), (n_nodes - 1, var.final)):
+                bound = Bound(lower[i, j], upper[i, j]).intersect(end)
+                lower[i, j], upper[i, j] = bound.lower, bound.upper
+        shift, scale = scaling[:, :1], scaling[:, 1:]
+        start = len(self.shift)
+        self.shift.extend(np.broadcast_to(shift, (width, n_nodes)).T.ravel().tolist())
+        self.scale.extend(np.broadcast_to(scale, (width, n_nodes)).T.ravel().tolist())
+        self.lbz.extend(((lower - shift) / scale).T.ravel().tolist())
+        self.ubz.extend(((upper - shift) / scale).T.ravel().tolist())
+        index = start + np.arange(width * n_nodes).reshape(n_nodes, width).T
+        x_index, u_index = index[: len(phase.states)], index[len(phase.states) :]
         geometry = MeshGeometry.of(mesh)
         return PhaseLayout(phase, mesh, x_index, u_index, t0_index, tf_index, geometry)
 
