@@ -1,12 +1,19 @@
-"""Small hand-built FE models for the physics tests (straight chains of bars)."""
+"""Small FE models for the physics tests: straight chains of bars and a small coiled web."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from workbench.spinweb.fe.folding import coiled_star
 from workbench.spinweb.fe.kernel import ATTACHED, FREE
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS, CableMaterial
-from workbench.spinweb.fe.model import FEModel, lumped_masses, rigid_spin_velocities
+from workbench.spinweb.fe.mesh import square_net
+from workbench.spinweb.fe.model import FEModel, lumped_masses, rigid_spin_velocities, web_model
+from workbench.spinweb.fe.torque_codes import OP_NONE, CompiledLaw
+
+NO_TORQUE = CompiledLaw.from_ops("none", [(OP_NONE, ())])
 
 AREA = 1e-5
 
@@ -54,5 +61,21 @@ def chain_model(
         hub_radius=0.0,
         omega0=omega0,
         tip_nodes=np.array([n_bars]),
+        damping_beta=damping_beta,
+    )
+
+
+def coiled_web(side=30.0, omega0=2 * math.pi / 5, contact=True, damping_beta=0.0) -> FEModel:
+    """The default web's coiled star scaled down to ``side`` (same mesh width, areal mass, hub)."""
+    return web_model(
+        coiled_star(square_net(side, 2.5)),
+        web_mass=122.0 * (side / 100.0) ** 2,
+        corner_mass=1.0,
+        hub_inertia=1984.5,
+        hub_radius=6.3,
+        omega0=omega0,
+        youngs_modulus=180e9,
+        density=1540.0,
+        contact=contact,
         damping_beta=damping_beta,
     )

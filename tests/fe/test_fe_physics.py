@@ -4,44 +4,25 @@ import math
 
 import numpy as np
 import pytest
-from fe_chains import chain_model
+from fe_chains import NO_TORQUE, chain_model, coiled_web
 
-from workbench.spinweb.fe.folding import coiled_star
-from workbench.spinweb.fe.kernel import bar_forces
-from workbench.spinweb.fe.mesh import square_net
-from workbench.spinweb.fe.model import web_model
+from workbench.spinweb.fe.elements import bar_forces
+from workbench.spinweb.fe.kernel import Web
 from workbench.spinweb.fe.simulate import simulate
-from workbench.spinweb.fe.torque_codes import OP_CONSTANT, OP_NONE, CompiledLaw
-
-NO_TORQUE = CompiledLaw.from_ops("none", [(OP_NONE, ())])
-
-
-def _small_coiled_web(side=30.0, omega0=2 * math.pi / 5, contact=True):
-    folded = coiled_star(square_net(side, 2.5))
-    return web_model(
-        folded,
-        web_mass=122.0 * (side / 100.0) ** 2,
-        corner_mass=1.0,
-        hub_inertia=1984.5,
-        hub_radius=6.3,
-        omega0=omega0,
-        youngs_modulus=180e9,
-        density=1540.0,
-        contact=contact,
-    )
+from workbench.spinweb.fe.torque_codes import OP_CONSTANT, CompiledLaw
 
 
 def test_no_compression_bar_carries_no_force():
     """Eq. 3.65: a shortened bar gives zero nodal force; a stretched one gives EA ε."""
     model = chain_model(0.0, 1.0, 1, fix_first=False)
     ea = model.material.axial_stiffness
+    web, every_bar = Web.of(model), np.array([[0, 1]])
     f = np.zeros((2, 3))
     taut, switched = np.zeros(1, dtype=bool), np.zeros(1, dtype=np.int64)
     for strain, expected in [(-0.01, 0.0), (-0.5, 0.0), (0.002, 0.002 * ea), (-0.01, 0.0)]:
         x = np.array([[0.0, 0.0, 0.0], [1.0 + strain, 0.0, 0.0]])
         was_taut = taut[0]
-        count = bar_forces(x, np.zeros((2, 3)), model.bars, model.rest_length, ea, 0.0, f, taut,
-                           switched)  # fmt: skip
+        count = bar_forces(web, x, np.zeros((2, 3)), f, taut, every_bar, 0, 2, switched)
         assert f[0, 0] == pytest.approx(expected, rel=1e-12, abs=0.0)
         assert f[1, 0] == pytest.approx(-expected, rel=1e-12, abs=0.0)
         assert taut[0] == (strain > 0) and count == int(taut[0] != was_taut)
@@ -105,7 +86,7 @@ def test_undamped_web_keeps_energy_and_angular_momentum(contact):
     Without the switch impulses of the kernel this run gains +0.45% (contact) and +0.69% (no
     contact) over its running minimum, growing to +3% and +9% by 5 s.
     """
-    model = _small_coiled_web(contact=contact)
+    model = coiled_web(contact=contact)
     result = simulate(model, NO_TORQUE, 2.0, history_every=20)
     h = result.history
     assert result.status == "ok"
@@ -122,7 +103,7 @@ def test_undamped_web_keeps_energy_and_angular_momentum(contact):
 
 def test_torque_impulse_balances_angular_momentum():
     """With a constant torque, H(t) − H(0) = ∫ M dt to 1e-6."""
-    model = _small_coiled_web()
+    model = coiled_web()
     torque = 200.0
     law = CompiledLaw.from_ops("constant", [(OP_CONSTANT, (torque,))])
     result = simulate(model, law, 1.5, history_every=20)

@@ -47,6 +47,7 @@ class FESection(BaseModel):
     history_every: int = Field(50, ge=1, description="steps between history rows")
     snapshots: int = Field(200, ge=2, le=5000, description="node snapshots kept for the animation")
     compare: bool = Field(True, description="also run the analytical model")
+    threads: int = Field(1, ge=1, le=64, description="threads of the force pass; 1 = serial")
 
 
 @dataclass(frozen=True)

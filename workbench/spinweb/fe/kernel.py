@@ -1,4 +1,5 @@
-"""The explicit central-difference time loop: one serial numba function (section 3.4.1).
+"""The explicit central-difference time loop, one numba function (section 3.4.1), serial or
+with the force pass in parallel (:mod:`.parallel`, ``[fe] threads``).
 
 State per node: position x, half-step velocity v, mass m and a kind (FREE, ATTACHED: part of the
 rigid hub, CONTACT: stuck in-plane to the hub surface, free along the axis).  Hub-fixed nodes
@@ -40,11 +41,27 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from workbench.spinweb.fe.elements import (
+    ATTACHED,
+    CONTACT,
+    FREE,
+    S_ARM,
+    S_AXIS_X,
+    S_AXIS_Z,
+    S_INVERSE_MASS,
+    S_TAU,
+    SWITCH_COLUMNS,
+    bar_forces,
+    bar_geometry,
+    drift,
+    load_hub,
+    switch_energy_errors,
+    switch_inverse_mass,
+)
+from workbench.spinweb.fe.parallel import Partition, PartWork, parallel_step
 from workbench.spinweb.fe.torque_codes import TorqueProgram, evaluate_torque
 
-FREE = 0
-ATTACHED = 1
-CONTACT = 2
+__all__ = ["ATTACHED", "CONTACT", "FREE", "Partition", "PartWork", "run_loop"]
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1
@@ -77,16 +94,6 @@ H_SLACK = HISTORY_COLUMNS.index("slack_fraction")
 H_TIP_RADIUS = HISTORY_COLUMNS.index("tip_radius")
 H_CONTACT = HISTORY_COLUMNS.index("contact_nodes")
 H_SWITCHES = HISTORY_COLUMNS.index("switches")
-
-#: Columns of the step-5 data of one switched bar (:func:`switch_geometry` writes them,
-#: :func:`switch_impulses` reads them): τ_e + debt, the axis u at t_n, hub arm ρ, inverse mass s.
-SWITCH_COLUMNS = ("tau", "axis_x", "axis_y", "axis_z", "arm", "inverse_mass")
-S_TAU = SWITCH_COLUMNS.index("tau")
-S_AXIS_X = SWITCH_COLUMNS.index("axis_x")  # u_x, u_y, u_z in consecutive columns
-S_AXIS_Y = SWITCH_COLUMNS.index("axis_y")
-S_AXIS_Z = SWITCH_COLUMNS.index("axis_z")
-S_ARM = SWITCH_COLUMNS.index("arm")
-S_INVERSE_MASS = SWITCH_COLUMNS.index("inverse_mass")
 
 
 class Web(NamedTuple):
@@ -175,57 +182,6 @@ def _place_hub_nodes(x, v, hub_xy, kind, psi, omega):
             v[i, 1] = omega * x[i, 0]
 
 
-@njit(cache=True, inline="always")
-def bar_geometry(x, bars, e):
-    """End nodes, end-to-end vector and current length of bar e."""
-    i = bars[e, 0]
-    j = bars[e, 1]
-    dx = x[j, 0] - x[i, 0]
-    dy = x[j, 1] - x[i, 1]
-    dz = x[j, 2] - x[i, 2]
-    return i, j, dx, dy, dz, math.sqrt(dx * dx + dy * dy + dz * dz)
-
-
-@njit(cache=True)
-def bar_forces(x, v, bars, rest_length, axial_stiffness, damping_beta, f, taut, switched):
-    """Accumulate the no-compression truss forces into f (zeroed here).
-
-    ``taut[e]`` holds whether bar e was taut (L > L₀) at the previous call; bars whose state
-    changed are written to ``switched`` and their count is returned.
-    """
-    f[:, :] = 0.0
-    count = 0
-    for e in range(bars.shape[0]):
-        i, j, dx, dy, dz, length = bar_geometry(x, bars, e)
-        l0 = rest_length[e]
-        if length > l0:
-            if not taut[e]:
-                taut[e] = True
-                switched[count] = e
-                count += 1
-            n = axial_stiffness * (length - l0) / l0
-            if damping_beta > 0.0:
-                rate = (
-                    dx * (v[j, 0] - v[i, 0]) + dy * (v[j, 1] - v[i, 1]) + dz * (v[j, 2] - v[i, 2])
-                ) / (length * l0)
-                n = max(0.0, n + damping_beta * axial_stiffness * rate)
-            scale = n / length
-            fx = scale * dx
-            fy = scale * dy
-            fz = scale * dz
-            f[i, 0] += fx
-            f[i, 1] += fy
-            f[i, 2] += fz
-            f[j, 0] -= fx
-            f[j, 1] -= fy
-            f[j, 2] -= fz
-        elif taut[e]:
-            taut[e] = False
-            switched[count] = e
-            count += 1
-    return count
-
-
 @njit(cache=True)
 def bar_diagnostics(x, bars, rest_length, axial_stiffness):
     """(strain energy, largest tension, fraction of slack bars) at the current positions."""
@@ -245,102 +201,26 @@ def bar_diagnostics(x, bars, rest_length, axial_stiffness):
 
 
 @njit(cache=True)
-def hub_torque(x, v, f, mass, kind, hub_xy, hub_inertia, omega, torque):
-    """Step 3 and the hub's load: releases, then (total hub torque, hub inertia with its nodes)."""
-    total_torque = torque
-    inertia = hub_inertia
-    for i in range(x.shape[0]):
-        k = kind[i]
-        if k == CONTACT and f[i, 0] * x[i, 0] + f[i, 1] * x[i, 1] > 0.0:
-            kind[i] = FREE  # pulled off: leaves with the surface velocity
-            v[i, 0] = -omega * x[i, 1]
-            v[i, 1] = omega * x[i, 0]
-            k = FREE
-        if k != FREE:
-            total_torque += x[i, 0] * f[i, 1] - x[i, 1] * f[i, 0]
-            inertia += mass[i] * (hub_xy[i, 0] ** 2 + hub_xy[i, 1] ** 2)
-    return total_torque, inertia
+def serial_step(web, state, f, nodes, bar_runs, switched, data, omega, psi, torque, kick_dt, dt):
+    """Steps 2–4 and the first part of step 5 over all bars and nodes, one after another.
 
-
-@njit(cache=True)
-def _elastic_bar(d, l0, axial_stiffness):
-    """(length, N/length, strain energy) of a bar with end difference d, N = max(EA ε, 0)."""
-    length = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-    if length <= l0:
-        return length, 0.0, 0.0
-    n = axial_stiffness * (length - l0) / l0
-    return length, n / length, 0.5 * n * (length - l0)
-
-
-@njit(cache=True)
-def switch_geometry(web, state, switched, count, inertia, data):
-    """Step 5, first part, from x_{n−1} and x_n only: for each bar that changed between slack and
-    taut over the last step, row ``data[q]`` of :data:`SWITCH_COLUMNS` = (τ_e + debt, axis u at
-    t_n, hub arm ρ, inverse mass s).
-
-    τ_e = ΔU − ½ (N u|_{n−1} + N u|_n)·Δd is the bar's energy error of the step; s is the pair's
-    inverse mass along u: 1/m of free ends, u_z²/m of the axial freedom of contact nodes and
-    ρ²/J_tot of the hub, ρ = (x_j × u)_z − (x_i × u)_z over the hub-fixed ends (0 if both are).
+    Fills f, ``switched[:count]`` and their rows ``data[:count]`` of :data:`SWITCH_COLUMNS`
+    (τ_e + debt and the axis u with the forces; the hub arm ρ and the inverse mass s after the
+    releases).  Returns (switched count, total hub torque, hub inertia with its nodes, ω, ψ),
+    like :func:`~.parallel.parallel_step`.
     """
-    x, x_prev, kind, debt = state.x, state.x_prev, state.kind, state.debt
-    bars, rest_length, mass = web.bars, web.rest_length, web.mass
-    d_prev = np.empty(3)
-    d = np.empty(3)
+    x, x_prev, v, kind = state.x, state.x_prev, state.v, state.kind
+    count = bar_forces(web, x, v, f, state.taut, bar_runs, 0, x.shape[0], switched)
+    switch_energy_errors(web, x, x_prev, state.debt, switched, count, data)
+    node_torque, node_inertia = load_hub(nodes, x, v, f, web.mass, kind, state.hub_xy, omega)
+    total_torque = torque + node_torque
+    inertia = web.hub_inertia + node_inertia
     for q in range(count):
-        e = switched[q]
-        i = bars[e, 0]
-        j = bars[e, 1]
-        for a in range(3):
-            d_prev[a] = x_prev[j, a] - x_prev[i, a]
-            d[a] = x[j, a] - x[i, a]
-        _, scale_prev, energy_prev = _elastic_bar(d_prev, rest_length[e], web.axial_stiffness)
-        length, scale, energy = _elastic_bar(d, rest_length[e], web.axial_stiffness)
-        work = 0.0
-        for a in range(3):
-            work += 0.5 * (scale_prev * d_prev[a] + scale * d[a]) * (d[a] - d_prev[a])
-        data[q, S_TAU] = energy - energy_prev - work + debt[e]
-        debt[e] = 0.0
-        length = max(length, 1e-300)  # coincident ends have no axis: u = 0
-        for a in range(3):
-            data[q, S_AXIS_X + a] = d[a] / length
-        arm = 0.0
-        s = 0.0
-        for node, sign in ((i, -1.0), (j, 1.0)):
-            if kind[node] == FREE:
-                s += 1.0 / mass[node]
-            else:
-                arm += sign * (x[node, 0] * data[q, S_AXIS_Y] - x[node, 1] * data[q, S_AXIS_X])
-                if kind[node] == CONTACT:
-                    s += data[q, S_AXIS_Z] ** 2 / mass[node]
-        if kind[i] != FREE and kind[j] != FREE:
-            arm = 0.0  # both ends ride the rigid hub: only axial freedoms can move
-        data[q, S_ARM] = arm
-        data[q, S_INVERSE_MASS] = s + arm * arm / inertia
-
-
-@njit(cache=True)
-def kick_and_drift(x, x_prev, v, f, mass, kind, omega, psi, total_torque, inertia, kick_dt, dt):
-    """Step 4: ω and the free velocities by ``kick_dt`` (Δt, or Δt/2 at the start), then
-    positions and ψ by Δt; x_prev keeps x_n.  Returns (ω, ψ)."""
+        switch_inverse_mass(x, kind, web.mass, web.bars, switched[q], data[q], inertia)
     omega += kick_dt * total_torque / inertia
     psi += dt * omega
-    for i in range(x.shape[0]):
-        x_prev[i, 0] = x[i, 0]
-        x_prev[i, 1] = x[i, 1]
-        x_prev[i, 2] = x[i, 2]
-        k = kind[i]
-        if k == FREE:
-            rm = kick_dt / mass[i]
-            v[i, 0] += rm * f[i, 0]
-            v[i, 1] += rm * f[i, 1]
-            v[i, 2] += rm * f[i, 2]
-            x[i, 0] += dt * v[i, 0]
-            x[i, 1] += dt * v[i, 1]
-            x[i, 2] += dt * v[i, 2]
-        elif k == CONTACT:
-            v[i, 2] += kick_dt * f[i, 2] / mass[i]
-            x[i, 2] += dt * v[i, 2]
-    return omega, psi
+    drift(nodes, x, x_prev, v, f, web.mass, kind, kick_dt, dt)
+    return count, total_torque, inertia, omega, psi
 
 
 @njit(cache=True)
@@ -470,10 +350,12 @@ def _copy_state(state, law):
 
 
 @njit(cache=True)
-def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end):
+def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end, layout):
     """Integrate n_steps of the :class:`Web` from ``state`` (:class:`LoopState`, advanced in
     place), ``hub`` (:class:`Hub`) under ``law`` (:class:`TorqueProgram`); fills the
-    :class:`Recording`'s history rows and snapshots in place.
+    :class:`Recording`'s history rows and snapshots in place.  ``layout``: the
+    :class:`~.parallel.Partition` of the parallel force pass, one without parts for the serial
+    loop.
 
     Steps are numbered globally from ``step0`` (t = step·Δt) so a run can be split into chunks
     (x_prev, taut and debt carry the previous step between chunks); the state after the last step is
@@ -486,6 +368,16 @@ def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end):
     f = np.zeros_like(state.x)
     switched = np.empty(n_bars, dtype=np.int64)
     data = np.empty((n_bars, len(SWITCH_COLUMNS)))
+    parts = layout.node_start.shape[0] - 1
+    work = PartWork(
+        np.zeros((parts, n_bars), dtype=np.int64),
+        np.zeros((parts, n_bars, len(SWITCH_COLUMNS))),
+        np.zeros(parts, dtype=np.int64),
+        np.zeros(parts),
+        np.zeros(parts),
+    )
+    nodes = np.array([[0, state.x.shape[0]]])  # one run of all nodes, one of all bars
+    bar_runs = np.array([[0, n_bars]])
     radius2 = web.hub_radius * web.hub_radius
     rows = 0
     frames = 0
@@ -506,22 +398,17 @@ def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end):
             state, law = _copy_state(state, law)
         x, x_prev, v, kind = state.x, state.x_prev, state.v, state.kind
         torque = evaluate_torque(law.program, law.params, law.memory, omega, t, dt)
-        count = bar_forces(
-            x, v, web.bars, web.rest_length, web.axial_stiffness, web.damping_beta, f,
-            state.taut, switched,
-        )  # fmt: skip
-        switches += count
-        total_torque, inertia = hub_torque(
-            x, v, f, web.mass, kind, state.hub_xy, web.hub_inertia, omega, torque
-        )
-        correct = step > 0 and count > 0
-        if correct:
-            switch_geometry(web, state, switched, count, inertia, data)
         kick_dt = 0.5 * dt if step == 0 else dt  # v_{1/2} = v_0 + Δt/2 a_0 starts the leapfrog
-        omega, psi = kick_and_drift(
-            x, x_prev, v, f, web.mass, kind, omega, psi, total_torque, inertia, kick_dt, dt
-        )
-        if correct:
+        if parts > 0:
+            count, total_torque, inertia, omega, psi = parallel_step(
+                web, state, f, layout, work, switched, data, omega, psi, torque, kick_dt, dt
+            )
+        else:
+            count, total_torque, inertia, omega, psi = serial_step(
+                web, state, f, nodes, bar_runs, switched, data, omega, psi, torque, kick_dt, dt
+            )
+        switches += count
+        if step > 0 and count > 0:
             omega, psi = switch_impulses(
                 web, state, f, switched, count, data, omega, psi, total_torque, inertia, dt
             )

@@ -47,6 +47,7 @@ def run_case(case: FECase, t_end: float | None = None, progress: bool = False) -
         max_snapshots=case.fe.snapshots,
         dt=dt,
         progress=progress,
+        threads=case.fe.threads,
     )
     result.figures = summarise(result)
     if law.note:

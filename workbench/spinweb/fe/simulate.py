@@ -6,6 +6,7 @@ import math
 import time
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 import pandas as pd
 from rich.progress import Progress
@@ -22,6 +23,7 @@ from workbench.spinweb.fe.kernel import (
 )
 from workbench.spinweb.fe.material import stable_time_step
 from workbench.spinweb.fe.model import FEModel
+from workbench.spinweb.fe.parallel import Partition, partition, serial_partition
 from workbench.spinweb.fe.torque_codes import CompiledLaw
 
 
@@ -60,6 +62,15 @@ def time_step(model: FEModel) -> float:
     )
 
 
+def loop_layout(model: FEModel, threads: int) -> Partition:
+    """The force pass of ``threads`` parts (:mod:`.parallel`), numba set to as many threads as
+    it has (at most its thread pool); one thread: the serial loop."""
+    if threads <= 1:
+        return serial_partition()
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    return partition(model.bars, model.n_nodes, threads)
+
+
 def simulate(
     model: FEModel,
     law: CompiledLaw,
@@ -72,8 +83,10 @@ def simulate(
     energy_growth_bound: float = 10.0,
     chunks: int = 50,
     progress: bool = False,
+    threads: int = 1,
 ) -> FEResult:
-    """Integrate the model to ``t_end``; the loop runs compiled in ``chunks`` pieces for progress.
+    """Integrate the model to ``t_end``; the loop runs compiled in ``chunks`` pieces for progress,
+    its force pass on ``threads`` threads (:func:`loop_layout`).
 
     Divergence: a NaN, or kinetic + strain energy above ``energy_growth_bound`` × (initial energy
     + a generous bound of the work the law can add).
@@ -88,6 +101,7 @@ def simulate(
     program = law.for_run()
     bound = energy_growth_bound * (model.initial_energy() + law.work_bound(model.omega0, t_end))
     hub = Hub(float(model.omega0), 0.0, 0.0)
+    layout = loop_layout(model, threads)
     rows = frames = done = 0
     status = 0
     per_chunk = max(1, math.ceil(n_steps / chunks))
@@ -101,7 +115,7 @@ def simulate(
                 history_every, history[rows:], snapshot_every, snapshots[frames:], bound
             )
             status, taken, hub, r, fr = run_loop(
-                web, loop, hub, program, record, done, dt, count, last
+                web, loop, hub, program, record, done, dt, count, last, layout
             )
             rows += r
             frames += fr
