@@ -106,6 +106,7 @@ SLOW = (
     "tests/optimal/test_web_case_language.py::test_the_presets_restated_in_the_language_keep_their_optima",
     "tests/optimal/test_web_diagnosis.py::test_continuation_in_omega_min_reaches_the_direct_optimum",
     "tests/optimal/test_web_diagnosis.py::test_elastic_solve_infeasible_when_the_hub_must_reverse",
+    "tests/optimal/test_web_examples.py",
     "tests/optimal/test_web_diagnosis.py::test_elastic_solve_names_the_omega_floor_and_its_shortfall_is_tight",
     "tests/optimal/test_web_diagnosis.py::test_elastic_solve_of_a_feasible_case_needs_no_slack",
     "tests/physics/test_spinweb_cli.py::test_divergence_exits_1_with_a_status",

@@ -2,6 +2,7 @@
 
 A web or spool case states its Bolza cost and extra constraints in ``[ocp]``::
 
+    parameters = { peak = { lower = 0.0, upper = 5e4 } }   # static decision parameters
     lagrange = "torque^2"                        # ∫ L dt on every phase (Eq. 3.44)
     mayer = "final_time()"                       # over endpoint values (Eq. 3.44)
     [[ocp.path]]                                 # lower <= g(x, u, t) <= upper (Eq. 3.47)
@@ -32,7 +33,7 @@ from workbench.errors import InputError
 from workbench.mathns import NUMPY, MathNamespace
 from workbench.ocp.casefile import ConstraintSpec, constraint_from_spec
 from workbench.ocp.expr import Expr, Formula
-from workbench.ocp.model import Bound, Phase, Problem, Variable
+from workbench.ocp.model import Bound, Constraint, Phase, Problem, Variable
 from workbench.ocp.parse import parse_expression
 from workbench.ps.solution import PhaseSolution, Solution
 from workbench.sim.hybrid import HybridModel
@@ -45,9 +46,23 @@ TORQUE, TORQUE_RATE = "torque", "torque_rate"
 
 
 class PathSpec(ConstraintSpec):
-    """A path constraint of a model case: on the named phase, or on every phase."""
+    """A path constraint of a model case: on the named phase, or on every phase.  ``scale``, a
+    typical size of the expression, divides its NLP row and bounds (the rows are not scaled
+    otherwise: ``nN >= 0`` on case 1 is reported infeasible unscaled, solved with scale = 1e3)."""
 
     phase: str | None = None
+    scale: float = Field(1.0, gt=0)
+
+
+class ParameterSpec(BaseModel):
+    """A static decision parameter of the problem (one value for every phase), e.g. the peak
+    torque of a min-max cost: ``mayer = "peak"`` with the path constraint ``torque - peak <= 0``."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    lower: float
+    upper: float
+    guess: float | None = None
 
 
 class BolzaTerms(BaseModel):
@@ -55,6 +70,7 @@ class BolzaTerms(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
+    parameters: dict[str, ParameterSpec] = {}
     lagrange: str | None = Field(None, description="integrand of the Lagrange term, every phase")
     mayer: str | None = Field(None, description="Mayer term over endpoint values")
     path: list[PathSpec] = []
@@ -135,6 +151,10 @@ class TermBuilder:
         """Set the Lagrange integrand (``lagrange``, every phase), the Mayer term and the path
         and boundary constraints of ``terms``."""
         problem, constants = self.problem, self.problem.constants
+        for name, spec in terms.parameters.items():
+            if name in constants or name in QUANTITIES:
+                raise InputError(f"[ocp].parameters.{name}", "is a name taken", "rename it")
+            problem.add_parameter(name, spec.lower, spec.upper, guess=spec.guess)
         for phase in problem.phases:
             if lagrange is not None:
                 phase.set_lagrange(self.phase_expr(lagrange, phase, "[ocp].lagrange"))
@@ -146,7 +166,10 @@ class TermBuilder:
             for phase in phases:
                 expr = self.phase_expr(item.expr, phase, f"{field}.expr")
                 constraint = constraint_from_spec(expr, item, field, constants)
-                phase.path.append(constraint)
+                bound = Bound(
+                    constraint.bound.lower / item.scale, constraint.bound.upper / item.scale
+                )
+                phase.path.append(Constraint(constraint.expr / item.scale, bound, constraint.label))
         for index, item in enumerate(terms.boundary):
             field = f"[ocp].boundary[{index}]"
             expr = self.endpoint_expr(item.expr, f"{field}.expr")

@@ -1,0 +1,117 @@
+"""The shipped web examples of issue 19, each on its first mesh (the meshes of web-case1.toml):
+limits never lower the optimum and hold between the nodes, the minimum time is bracketed by
+fixed-t_f solves, the motor's work balances the energy, and the arm tension is reported."""
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from workbench.mathns import NUMPY
+from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.spinweb import hub_coiled as hc
+from workbench.spinweb.case import load_case
+from workbench.spinweb.ocp import COIL_OFF, STRAIGHT, web_ocp
+from workbench.tomlfile import read_toml
+
+CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
+FIRST_MESH = SolveOptions(refine=False)
+
+
+def _solved(data):
+    case = load_case(data)
+    return case, solve_on_mesh(case.problem, FIRST_MESH)
+
+
+@pytest.fixture(scope="module")
+def case1():
+    return _solved(CASES / "web-case1.toml")
+
+
+def _dense(phase, per_node=40):
+    t = np.linspace(phase.t0, phase.tf, per_node * phase.mesh.total_nodes)
+    return {**phase.interpolate(t), "t": t}
+
+
+def test_the_power_limit_raises_the_optimum_and_holds_at_and_between_the_nodes(case1):
+    _, base = case1
+    case, solution = _solved(CASES / "web-power-limited.toml")
+    assert solution.status == "optimal"
+    assert solution.objective >= base.objective
+    # case 1 peaks at 434 W, so the 400 W limit binds and costs something
+    assert solution.objective > (1 + 1e-4) * base.objective
+    for phase in solution.phases:
+        torque, omega = phase.controls[0], phase.states[0]
+        assert (torque * omega).max() <= 400.0 * (1 + 1e-6)
+        dense = _dense(phase)
+        # between the nodes the polynomials overshoot at the junctions (1% on this first mesh,
+        # 6.8e-4 on the refined one: refinement watches state bounds, not path constraints)
+        assert (dense["torque"] * dense["omega"]).max() <= 400.0 * (1 + 2e-2)
+
+
+def test_the_rate_limit_raises_the_optimum_and_bounds_the_torque_rate(case1):
+    _, base = case1
+    case, solution = _solved(CASES / "web-rate-limited.toml")
+    assert solution.status == "optimal"
+    assert solution.objective > (1 + 1e-3) * base.objective
+    coil, straight = solution.phase(COIL_OFF), solution.phase(STRAIGHT)
+    assert coil.states[3, 0] == pytest.approx(0.0, abs=1e-6)  # M(0) = 0: from rest
+    for phase in (coil, straight):
+        dense = _dense(phase)
+        assert np.abs(dense["torque_rate"]).max() <= 1500.0 * (1 + 1e-6)
+
+
+def test_minimum_time_is_bracketed_by_fixed_final_time_solves():
+    """t_f* from the min-time solve; with t_f fixed 2% below it the same problem (cost ∫M²) is
+    infeasible, 2% above it feasible: the second method confirms t_f*."""
+    case, solution = _solved(CASES / "web-min-time.toml")
+    assert solution.status == "optimal"
+    t_star = solution.phases[-1].tf
+    assert solution.objective == pytest.approx(t_star, rel=1e-12)  # mayer = final_time()
+    assert solution.max_defect <= 1e-3  # re-integration of the first mesh's torque (CVODES)
+    assert max(p.controls[0].max() for p in solution.phases) >= 0.999 * 50e3  # bang at M_max
+    verdicts = {}
+    for factor in (0.98, 1.02):
+        params = case.parameters.model_copy(update={"final_time": factor * t_star})
+        ocp = case.ocp.model_copy(
+            update={"mayer": None, "lagrange": "torque^2", "free_final_time": False}
+        )
+        fixed = solve_on_mesh(web_ocp(params, ocp), FIRST_MESH, previous=solution)
+        verdicts[factor] = fixed.status
+    assert verdicts == {0.98: "infeasible", 1.02: "optimal"}
+
+
+def test_the_work_of_the_least_energy_optimum_balances_the_straight_arm_energy():
+    """On straight arms dE/dt = M ω (docs/references.md §2): ∫ P dt over the straight phase
+    equals E(t_f) − E(t_s) of the solution (a conservation law, not the solver's objective)."""
+    case, solution = _solved(CASES / "web-energy.toml")
+    assert solution.status == "optimal"
+    straight = solution.phase(STRAIGHT)
+    dense = _dense(straight, per_node=80)
+    work = np.trapezoid(dense["torque"] * dense["omega"], dense["t"])
+    p = case.parameters.constants()
+    energies = [hc.straight_invariants(straight.states[:, i], p, NUMPY)[1] for i in (0, -1)]
+    assert work == pytest.approx(energies[1] - energies[0], rel=1e-4)
+
+
+def test_tension_min_is_the_least_arm_tension_and_can_be_imposed(case1):
+    """tension_min equals nN computed from the regime formulas directly (Eqs. 3.19, 3.30); nN ≥ 0
+    as a path constraint is inactive on case 1 and leaves its optimum unchanged."""
+    case, solution = case1
+    p = case.parameters.constants()
+    lowest = []
+    for phase, tension in (
+        (solution.phase(COIL_OFF), hc.coiled_clockwise_tension),
+        (solution.phase(STRAIGHT), hc.straight_tension),
+    ):
+        dense = _dense(phase, per_node=20)
+        x = [dense[name] for name in ("omega", "alpha", "alpha_dot")]
+        lowest.append(tension(x, [dense["torque"]], p, NUMPY).min())
+    summary = case.summary(solution)
+    assert summary["tension_min"] == pytest.approx(min(lowest), rel=1e-9)
+    assert summary["tension_min"] > 0
+    data = copy.deepcopy(read_toml(CASES / "web-case1.toml"))
+    data["ocp"]["path"] = [{"expr": "nN", "lower": 0.0, "name": "taut arms", "scale": 1e3}]
+    _, taut = _solved(data)
+    assert taut.objective == pytest.approx(solution.objective, rel=1e-9)
