@@ -90,6 +90,8 @@ SLOW = (
     "tests/design/test_validation.py::test_figure_shows_the_optimum_and_each_law_side_by_side",
     "tests/design/test_validation.py::test_torque_switched_off_early_leaves_an_undamped_arm_oscillation",
     "tests/fe/test_fe_cli.py::test_fe_json_reports_the_run",
+    "tests/fe/test_fe_consistency.py::test_consistency_case_against_the_analytical_model",
+    "tests/fe/test_fe_parallel.py::test_parallel_kernel_equals_serial_with_contact_and_damping",
     "tests/fe/test_fe_physics.py::test_numba_loop_equals_numpy_step_through_contact",
     "tests/hardening/test_fuzz.py",
     "tests/hardening/test_limits.py::test_dashboard_validation_has_a_time_and_a_memory_budget",

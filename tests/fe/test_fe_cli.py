@@ -67,3 +67,24 @@ def test_fe_bad_key_is_one_line_input_error():
     result = CliRunner().invoke(app, ["fe", str(CASES / "fe-yoyo.toml"), "--set", "fe.mesh=3"])
     assert result.exit_code == 2
     assert "[fe].mesh" in result.output
+
+
+def test_fe_compare_json_reports_the_analytical_figures(tmp_path):
+    """``--compare FILE --json`` on the consistency case's first 14 s: the analytical switch time
+    and final ω are the analytical model's own (run here directly), the FE switch time is where
+    the FE tip first reaches the analytical tip radius √(r² + L_max²) at the switch."""
+    from workbench.spinweb.case import load_case
+
+    figure = tmp_path / "compare.html"
+    case = CASES / "fe-consistency.toml"
+    args = ["fe", str(case), "--t-end", "14", "--compare", str(figure), "--json", "--no-store"]
+    result = CliRunner().invoke(app, args)
+    summary = json.loads(result.stdout.strip().splitlines()[-1])
+    analytical = load_case(case).physics.run()
+    frame = analytical.to_dataframe()
+    assert summary["analytical_switch_time"] == pytest.approx(analytical.straight_time, rel=1e-12)
+    at_end = float(frame.omega[frame.t <= 14.0 + 1e-9].iloc[-1])
+    assert summary["analytical_omega_final"] == pytest.approx(at_end, rel=1e-3)
+    assert 0 < summary["fe_switch_time"] < 14.0
+    assert 0 < summary["analytical_max_omega_difference"] < 1
+    assert figure.stat().st_size > 10_000

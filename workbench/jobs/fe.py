@@ -118,9 +118,9 @@ def execute(
 ) -> tuple[RunRecord, dict[str, Any]]:
     """Run the FE web; with ``compare`` also the analytical model and the difference figures.
 
-    Metrics: the FE summary figures (and omega_difference, tip_radius_difference); trajectories:
-    "history" (the FE histories), the deployment (:func:`deployment_frames`) and, with
-    ``compare``, "analytical".
+    Metrics: the FE summary figures (and, with ``compare``, the comparison's figures,
+    :meth:`~workbench.spinweb.fe.compare.Comparison.figures`); trajectories: "history" (the FE
+    histories), the deployment (:func:`deployment_frames`) and, with ``compare``, "analytical".
     """
     from workbench.spinweb.fe.run import run_case
 
@@ -150,8 +150,7 @@ def execute(
         p = loaded.physics.parameters
         comparison = compare(analytical, result, p.hub_radius, p.omega_0)
         timings["analytical"] = time.perf_counter() - start
-        summary["omega_difference"] = comparison.max_omega_difference
-        summary["tip_radius_difference"] = comparison.max_tip_radius_difference
+        summary.update(comparison.figures())
         summary["comparison"] = comparison.message
         trajectories["analytical"] = analytical.to_dataframe()
         objects["comparison"] = comparison

@@ -18,12 +18,14 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from workbench.errors import InputError, input_error_from
 from workbench.limits import MAX_FE_NODES, MAX_FE_SNAPSHOT_NODES
 from workbench.spinweb.cases import PhysicsCase, apply_overrides, physics_case
+from workbench.spinweb.fe.arms import coiled_arms_model
 from workbench.spinweb.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
 from workbench.spinweb.fe.mesh import square_net
 from workbench.spinweb.fe.model import FEModel, web_model
 from workbench.spinweb.fe.run import run_case
 from workbench.spinweb.fe.simulate import FEResult
+from workbench.spinweb.parameters import WebParameters
 
 CORNERS = 4
 
@@ -36,7 +38,7 @@ class FESection(BaseModel):
     mesh_width: float = Field(2.5, gt=0, description="Δ, model mesh width [m]")
     youngs_modulus: float = Field(YOUNGS_MODULUS, gt=0, description="E_ca [Pa]")
     density: float = Field(DENSITY, gt=0, description="ρ_ca [kg/m³]")
-    folding: Literal["coiled", "incomplete-star", "star"] = "coiled"
+    folding: Literal["coiled", "incomplete-star", "star", "arms"] = "coiled"
     fold_angle: float = Field(0.0, ge=0, le=3.141592653589793, description="θ of 'star' [rad]")
     separation: float = Field(0.01, ge=0, lt=0.05, description="ϑ/α of the coiled arms")
     perturbation: float = Field(0.0, ge=0, description="relative random spread of ϑ per arm")
@@ -79,6 +81,21 @@ class FECase:
 
     def model(self) -> FEModel:
         p, fe = self.physics.parameters, self.fe
+        if fe.folding == "arms":  # the analytical model's web (workbench.spinweb.fe.arms)
+            return coiled_arms_model(
+                hub_radius=p.hub_radius,
+                hub_inertia=p.hub_inertia_value,
+                max_length=p.max_length_value,
+                web_mass=p.web_mass,
+                corner_mass=p.corner_mass,
+                arms=p.arms,
+                mesh_width=fe.mesh_width,
+                youngs_modulus=fe.youngs_modulus,
+                density=fe.density,
+                omega0=p.omega_0,
+                contact=fe.contact,
+                damping_beta=fe.damping_beta,
+            )
         return web_model(
             self.folded_web(),
             web_mass=p.web_mass,
@@ -122,18 +139,22 @@ def fe_case(data: Mapping[str, Any], base: Path | None = None) -> FECase:
     """The FE case of a case dict; relative paths in it resolve against ``base``."""
     physics = physics_case({k: v for k, v in data.items() if k != "fe"}, base)
     fe = fe_section(data.get("fe", {}))
-    check_fe_size(physics.parameters.side_length, fe)
+    check_fe_size(physics.parameters, fe)
     return FECase(name=physics.name, physics=physics, fe=fe)
 
 
-def check_fe_size(side_length: float, fe: FESection) -> None:
-    """InputError when the square net of ``side_length`` at ``fe.mesh_width`` has more than
-    MAX_FE_NODES nodes, or its snapshots more than MAX_FE_SNAPSHOT_NODES node states (checked
-    before the net is built)."""
-    per_side = side_length / fe.mesh_width + 1
-    nodes = per_side * per_side
-    if nodes > MAX_FE_NODES:
+def check_fe_size(p: WebParameters, fe: FESection) -> None:
+    """InputError when the web of parameters ``p`` at ``fe.mesh_width`` (the square net, or the
+    arms of ``folding = "arms"``) has more than MAX_FE_NODES nodes, or its snapshots more than
+    MAX_FE_SNAPSHOT_NODES node states (checked before the web is built)."""
+    side_length = p.side_length
+    if fe.folding == "arms":
+        nodes = p.arms * (p.max_length_value / fe.mesh_width + 2)
+        finest = p.arms * p.max_length_value / (MAX_FE_NODES - 2 * p.arms)
+    else:
+        nodes = (side_length / fe.mesh_width + 1) ** 2
         finest = side_length / (MAX_FE_NODES**0.5 - 1)
+    if nodes > MAX_FE_NODES:
         raise InputError(
             "[fe].mesh_width",
             f"{fe.mesh_width:g} m on a {side_length:g} m web gives {nodes:.0f} nodes, above the "

@@ -21,16 +21,34 @@ class Comparison(StatusResult):
     status: Literal["ok"]
     message: str
     frame: pd.DataFrame  # t, omega_analytical, omega_fe, tip_radius_analytical, tip_radius_fe
-    arm_deployment_time: float | None
+    arm_deployment_time: float | None  # the analytical switch time (arms straight)
     max_omega_difference: float  # largest |Δω|/ω₀ over the arm deployment (or the whole run)
     max_tip_radius_difference: float  # largest |Δρ_tip| over the same span [m]
+    analytical_omega_final: float  # ω of the analytical model at the compared end
+    fe_switch_time: float | None  # FE tip radius first at the analytical switch's tip radius
 
     def to_dataframe(self) -> pd.DataFrame:
         return self.frame.copy()
 
     def summary(self) -> dict[str, Any]:
-        names = ("arm_deployment_time", "max_omega_difference", "max_tip_radius_difference")
+        names = (
+            "arm_deployment_time",
+            "max_omega_difference",
+            "max_tip_radius_difference",
+            "analytical_omega_final",
+            "fe_switch_time",
+        )
         return summary_of(self, *names)
+
+    def figures(self) -> dict[str, Any]:
+        """The comparison figures of ``workbench fe --compare --json`` (issue 15, item 4)."""
+        return {
+            "analytical_max_omega_difference": self.max_omega_difference,
+            "analytical_omega_final": self.analytical_omega_final,
+            "analytical_switch_time": self.arm_deployment_time,
+            "fe_switch_time": self.fe_switch_time,
+            "tip_radius_difference": self.max_tip_radius_difference,
+        }
 
 
 def analytical_tip_radius(frame: pd.DataFrame, hub_radius: float) -> np.ndarray:
@@ -40,6 +58,18 @@ def analytical_tip_radius(frame: pd.DataFrame, hub_radius: float) -> np.ndarray:
     straight = frame["regime"].astype(str).str.startswith("straight").to_numpy()
     cos_alpha = np.where(straight, np.cos(frame["alpha"].to_numpy()), 0.0)
     return np.sqrt(hub_radius**2 + length**2 + 2 * hub_radius * length * cos_alpha)
+
+
+def first_crossing(t: np.ndarray, values: np.ndarray, level: float) -> float | None:
+    """The first time ``values`` reach ``level`` (linear between samples); None if never."""
+    above = np.flatnonzero(values >= level)
+    if len(above) == 0:
+        return None
+    k = int(above[0])
+    if k == 0:
+        return float(t[0])
+    fraction = (level - values[k - 1]) / (values[k] - values[k - 1])
+    return float(t[k - 1] + fraction * (t[k] - t[k - 1]))
 
 
 def compare(analytical, fe: FEResult, hub_radius: float, omega0: float) -> Comparison:
@@ -57,7 +87,12 @@ def compare(analytical, fe: FEResult, hub_radius: float, omega0: float) -> Compa
             "tip_radius_fe": np.interp(a.t, h.t, h.tip_radius),
         }
     )
-    span_end = analytical.straight_time or t_end
+    switch = analytical.straight_time
+    fe_switch = None
+    if switch is not None:  # the tip radius of the analytical arms when they become straight
+        level = float(np.interp(switch, frame.t, frame.tip_radius_analytical))
+        fe_switch = first_crossing(h.t.to_numpy(), h.tip_radius.to_numpy(), level)
+    span_end = switch or t_end
     span = frame.t <= span_end
     d_omega = np.abs(frame.omega_fe - frame.omega_analytical)[span].max() / omega0
     d_tip = np.abs(frame.tip_radius_fe - frame.tip_radius_analytical)[span].max()
@@ -66,7 +101,18 @@ def compare(analytical, fe: FEResult, hub_radius: float, omega0: float) -> Compa
         f"over the {what} (0–{span_end:.3g} s): max |Δω|/ω₀ = {d_omega:.3g}, "
         f"max |Δρ_tip| = {d_tip:.3g} m; analytical status {analytical.status}, FE {fe.status}"
     )
-    return Comparison("ok", message, frame, analytical.straight_time, float(d_omega), float(d_tip))
+    if fe_switch is not None:
+        message += f"; arms straight at {switch:.4g} s (analytical), {fe_switch:.4g} s (FE)"
+    return Comparison(
+        "ok",
+        message,
+        frame,
+        switch,
+        float(d_omega),
+        float(d_tip),
+        float(frame.omega_analytical.iloc[-1]),
+        fe_switch,
+    )
 
 
 def comparison_figure(comparison: Comparison, title: str) -> go.Figure:

@@ -1,0 +1,91 @@
+"""The analytical model's web as an FE model (``[fe] folding = "arms"``, issue 15): n cable arms
+wound clockwise on the hub surface, the consistency check of section 3.4 against §3.2.
+
+What the hub-coiled model of :mod:`workbench.spinweb.hub_coiled` assumes, built as far as a
+truss can: each arm is a chain of ``mesh_width`` bars from a root on the hub at r (ATTACHED) to
+its tip, lying on the circle of radius r (the coil's thickness neglected, as in Eq. 3.27); the
+chain's mass per length is the star pattern's, μ(σ) = 2 m_w σ / (n L_max²) at distance σ from the
+tip (so the uncoiled part of length L has a(L) = m_c + m_w L²/L_max² and b(L) of Eqs. 3.21–3.22),
+plus m_c/n at each tip; the tip is free (the start L₀), the coiled nodes start stuck to the hub
+(CONTACT: they turn with it, so J₀ = J_hub + a(L_max) r²) and leave it where the chain pulls
+them outward.  The arm's EA is
+``youngs_modulus`` times the cross-section of a solid arm of the arm's mean mass per length, far
+stiffer than the web's cables.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from workbench.spinweb.fe.kernel import ATTACHED, CONTACT, FREE
+from workbench.spinweb.fe.material import CableMaterial
+from workbench.spinweb.fe.model import FEModel, lumped_masses, rigid_spin_velocities
+
+
+def arm_chain_masses(max_length: float, web_mass: float, arms: int, bars: int) -> np.ndarray:
+    """Masses of the ``bars`` equal elements of one arm, root first: ∫ μ(σ) dσ over each."""
+    sigma = max_length - np.linspace(0.0, max_length, bars + 1)  # distance from the tip
+    return web_mass / (arms * max_length**2) * (sigma[:-1] ** 2 - sigma[1:] ** 2)
+
+
+def coiled_arms_model(
+    *,
+    hub_radius: float,
+    hub_inertia: float,
+    max_length: float,
+    web_mass: float,
+    corner_mass: float,
+    arms: int,
+    mesh_width: float,
+    youngs_modulus: float,
+    density: float,
+    omega0: float,
+    contact: bool,
+    damping_beta: float = 0.0,
+) -> FEModel:
+    """The FE model of the module docstring (``corner_mass``: the total of all tips)."""
+    count = max(1, math.ceil(max_length / mesh_width - 1e-9))
+    step = max_length / count
+    turn = 2.0 * math.asin(min(1.0, step / (2.0 * hub_radius)))  # chords of length Δs on r
+    per_arm = count + 1
+    positions = np.zeros((arms * per_arm, 3))
+    bars = []
+    for arm in range(arms):
+        angles = 2 * math.pi * arm / arms - turn * np.arange(per_arm)  # clockwise from the root
+        first = arm * per_arm
+        positions[first : first + per_arm, 0] = hub_radius * np.cos(angles)
+        positions[first : first + per_arm, 1] = hub_radius * np.sin(angles)
+        bars += [(first + k, first + k + 1) for k in range(count)]
+    bars = np.array(bars, dtype=np.int64)
+    element = np.tile(arm_chain_masses(max_length, web_mass, arms, count), arms)
+    mass = lumped_masses(len(positions), bars, element)
+    tips = np.arange(arms) * per_arm + count
+    mass[tips] += corner_mass / arms
+    kind = np.full(len(positions), CONTACT, dtype=np.int8)
+    kind[np.arange(arms) * per_arm] = ATTACHED
+    kind[tips] = FREE  # the uncoiled start L₀: the tip, free to leave
+    area = web_mass / (density * arms * max_length)
+    stiffness = youngs_modulus * area
+    # The chain's highest mode: ω_e² = EA/L_e (1/m_i + 1/m_j); Δt = 0.9 · 2/ω_max via a wave
+    # speed c = ω_max L_e/2 (the material's density only sets c here, not the masses).
+    omega_max = math.sqrt(
+        float(np.max(stiffness / step * (1 / mass[bars[:, 0]] + 1 / mass[bars[:, 1]])))
+    )
+    wave_speed = omega_max * step / 2.0
+    material = CableMaterial(youngs_modulus, youngs_modulus / wave_speed**2, area)
+    return FEModel(
+        positions=positions,
+        velocities=rigid_spin_velocities(positions, omega0),
+        mass=mass,
+        kind=kind,
+        bars=bars,
+        rest_length=np.full(len(bars), step),
+        material=material,
+        hub_inertia=hub_inertia,
+        hub_radius=hub_radius if contact else 0.0,
+        omega0=omega0,
+        tip_nodes=tips,
+        damping_beta=damping_beta,
+    )
