@@ -6,6 +6,7 @@ import copy
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from workbench.mathns import NUMPY
@@ -115,3 +116,52 @@ def test_tension_min_is_the_least_arm_tension_and_can_be_imposed(case1):
     data["ocp"]["path"] = [{"expr": "nN", "lower": 0.0, "name": "taut arms", "scale": 1e3}]
     _, taut = _solved(data)
     assert taut.objective == pytest.approx(solution.objective, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("mayer", "peak", "figure"),
+    [
+        ("peak_torque + 1e-6*peak_power", "peak_torque", "torque_peak"),
+        ("peak_power + 1e-6*peak_torque", "peak_power", "power_peak"),
+    ],
+)
+def test_the_least_peak_is_no_higher_than_case_1s_and_bounds_every_node(case1, mayer, peak, figure):
+    """web-peak.toml (the requirements sweep's case) at t_f = 200 s: case 1's optimum is a
+    feasible point of the min-max problem, so the least peak is at most case 1's peak; the peak
+    parameter bounds the torque (or M ω) at every node and equals the summary's peak."""
+    base_case, base = case1
+    data = copy.deepcopy(read_toml(CASES / "web-peak.toml"))
+    data["ocp"]["mayer"] = mayer
+    case, solution = _solved(data)
+    assert solution.status == "optimal"
+    least = solution.parameters[peak]
+    summary = case.summary(solution)
+    assert least <= base_case.summary(base)[figure]
+    assert least < 0.95 * base_case.summary(base)[figure]  # and noticeably lower
+    for phase in solution.phases:
+        torque, omega = phase.controls[0], phase.states[0]
+        values = torque if peak == "peak_torque" else torque * omega
+        assert values.max() <= least * (1 + 1e-6)
+    if peak == "peak_torque":
+        assert summary["torque_peak"] == pytest.approx(least, rel=1e-6)
+
+
+def test_optimal_requirements_rows_pair_the_two_objectives_by_final_time():
+    from workbench.spinweb.optimal_requirements import optimal_requirements
+
+    points = pd.DataFrame(
+        [
+            {"ocp.mayer": "peak_torque + x", "parameters.final_time": 100.0, "status": "optimal"}
+            | {"torque_peak": 2252.4, "power_peak": 700.0},
+            {"ocp.mayer": "peak_power + x", "parameters.final_time": 100.0, "status": "optimal"}
+            | {"torque_peak": 3000.0, "power_peak": 450.5},
+            {"ocp.mayer": "peak_torque + x", "parameters.final_time": 50.0, "status": "infeasible"}
+            | {"torque_peak": 1.0, "power_peak": 1.0},
+        ]
+    )
+    rows = optimal_requirements(points)
+    assert rows["final_time"].tolist() == [50.0, 100.0]
+    assert rows.loc[1, "torque_peak"] == 2252.4 and rows.loc[1, "power_peak"] == 450.5
+    assert (
+        np.isnan(rows.loc[0, "torque_peak"]) and rows.loc[0, "peak_torque_status"] == "infeasible"
+    )

@@ -79,12 +79,14 @@ class WebOCPCase(OCPCase):
         return solve_web_case(self, options, progress, previous=previous)
 
     def summary(self, solution: Solution) -> dict[str, Any]:
-        """Web figures for the JSON summary: switch time, torque peak, dense ω_min, the least
-        arm tension nN (the taut-arm model needs nN ≥ 0) and, for a cost of the torque alone
-        without path constraints, the minimum-principle check of the torque against its
-        switching function."""
+        """Web figures for the JSON summary: switch time, torque peak, dense peak power Mω and
+        ω_min, the least arm tension nN (the taut-arm model needs nN ≥ 0) and, for a cost of
+        the torque alone without path constraints, the minimum-principle check of the torque
+        against its switching function."""
         p = self.parameters.constants()
-        omega_min = min(dense_values(phase)["omega"].min() for phase in solution.phases)
+        dense = [dense_values(phase) for phase in solution.phases]
+        omega_min = min(values["omega"].min() for values in dense)
+        power_peak = max((values[TORQUE] * values["omega"]).max() for values in dense)
         checkable = (
             TORQUE in self.problem.phases[0].controls
             and self.problem.mayer is None
@@ -94,7 +96,8 @@ class WebOCPCase(OCPCase):
         return {
             "switch_time": solution.phase(COIL_OFF).tf,
             "final_time": solution.phases[-1].tf,
-            "torque_peak": float(max(node_values(p, TORQUE).max() for p in solution.phases)),
+            "torque_peak": float(max(node_values(ph, TORQUE).max() for ph in solution.phases)),
+            "power_peak": float(power_peak),
             "omega_min": float(omega_min),
             "omega_min_bound": self.parameters.omega_min,
             "tension_min": dense_minimum(
