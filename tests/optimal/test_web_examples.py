@@ -11,9 +11,11 @@ import pytest
 
 from workbench.mathns import NUMPY
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
+from workbench.ps.transcription import MeshGeometry
 from workbench.spinweb import hub_coiled as hc
 from workbench.spinweb.case import load_case
 from workbench.spinweb.ocp import COIL_OFF, STRAIGHT, web_ocp
+from workbench.spinweb.optimal_requirements import optimal_requirements
 from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
@@ -147,8 +149,6 @@ def test_the_least_peak_is_no_higher_than_case_1s_and_bounds_every_node(case1, m
 
 
 def test_optimal_requirements_rows_pair_the_two_objectives_by_final_time():
-    from workbench.spinweb.optimal_requirements import optimal_requirements
-
     points = pd.DataFrame(
         [
             {"ocp.mayer": "peak_torque + x", "parameters.final_time": 100.0, "status": "optimal"}
@@ -165,3 +165,21 @@ def test_optimal_requirements_rows_pair_the_two_objectives_by_final_time():
     assert (
         np.isnan(rows.loc[0, "torque_peak"]) and rows.loc[0, "peak_torque_status"] == "infeasible"
     )
+
+
+def test_a_free_final_time_weighed_against_the_torque_lies_between_the_bounds():
+    """min ∫M² dt + w t_f with t_f free in [1, 200] s: the optimum's t_f is inside its bounds and
+    above the minimum time, and J − w t_f is the Gauss-Lobatto quadrature of M² (Eq. 3.59)."""
+    data = copy.deepcopy(read_toml(CASES / "web-case1.toml"))
+    data["ocp"].update(
+        mayer="2e5*final_time()", free_final_time=True, final_time_lower=1.0, final_time_upper=200.0
+    )
+    case, solution = _solved(data)
+    assert solution.status == "optimal"
+    t_f = solution.phases[-1].tf
+    assert 4.2 < t_f < 199.0  # web-min-time: t_f* = 4.12 s
+    quadrature = 0.0
+    for phase in solution.phases:
+        weights = MeshGeometry.of(phase.mesh).node_weight * (phase.tf - phase.t0)
+        quadrature += float(weights @ phase.controls[0] ** 2)
+    assert solution.objective - 2e5 * t_f == pytest.approx(quadrature, rel=1e-9)
