@@ -56,7 +56,7 @@ from workbench.spinweb.fe.elements import (
     drift,
     load_hub,
     switch_energy_errors,
-    switch_inverse_mass,
+    switch_inverse_masses,
 )
 from workbench.spinweb.fe.parallel import Partition, PartWork, parallel_step
 from workbench.spinweb.fe.torque_codes import TorqueProgram, evaluate_torque
@@ -215,8 +215,7 @@ def serial_step(web, state, f, nodes, bar_runs, switched, data, omega, psi, torq
     node_torque, node_inertia = load_hub(nodes, x, v, f, web.mass, kind, state.hub_xy, omega)
     total_torque = torque + node_torque
     inertia = web.hub_inertia + node_inertia
-    for q in range(count):
-        switch_inverse_mass(x, kind, web.mass, web.bars, switched[q], data[q], inertia)
+    switch_inverse_masses(x, kind, web.mass, web.bars, switched, count, data, inertia)
     omega += kick_dt * total_torque / inertia
     psi += dt * omega
     drift(nodes, x, x_prev, v, f, web.mass, kind, kick_dt, dt)

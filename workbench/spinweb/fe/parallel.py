@@ -25,7 +25,7 @@ from workbench.spinweb.fe.elements import (
     drift,
     load_hub,
     switch_energy_errors,
-    switch_inverse_mass,
+    switch_inverse_masses,
 )
 
 
@@ -146,8 +146,8 @@ def parallel_step(web, state, f, layout, work, switched, data, omega, psi, torqu
         order = np.argsort(switched[:count])
         switched[:count] = switched[:count][order]
         data[:count] = data[:count][order]
-    for q in range(count):  # hub-fixed nodes keep x_n in-plane through the drift
-        switch_inverse_mass(x, kind, web.mass, web.bars, switched[q], data[q], inertia)
+    # hub-fixed nodes keep x_n in-plane through the drift
+    switch_inverse_masses(x, kind, web.mass, web.bars, switched, count, data, inertia)
     omega += kick_dt * total_torque / inertia
     psi += dt * omega
     return count, total_torque, inertia, omega, psi
