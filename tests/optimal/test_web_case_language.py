@@ -139,6 +139,8 @@ def _web_case(**ocp):
         ({"path": [{"expr": "P", "upper": "os"}]}, "[ocp].path[0].upper", "unknown name 'os'"),
         ({"path": [{"expr": "P", "lower": 2.0, "upper": 1.0}]}, "[ocp].path[0]", "exceeds"),
         ({"boundary": [{"expr": "nN"}]}, "[ocp].boundary[0].expr", "unknown name 'nN'"),
+        ({"path": [{"expr": "nN", "lower": "1e999"}]}, "[ocp].path[0]", "lower is +inf"),
+        ({"boundary": [{"expr": "final(omega)", "upper": "-inf"}]}, "[ocp].boundary[0]", "-inf"),
         ({"cost": "torque", "lagrange": "torque^2"}, "[ocp]", "not both"),
         ({"lagrange": 3}, "[ocp]", "lagrange"),
     ],
