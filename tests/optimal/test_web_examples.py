@@ -144,6 +144,7 @@ def test_the_least_peak_is_no_higher_than_case_1s_and_bounds_every_node(case1, m
         torque, omega = phase.controls[0], phase.states[0]
         values = torque if peak == "peak_torque" else torque * omega
         assert values.max() <= least * (1 + 1e-6)
+    assert summary[f"parameter_{peak}"] == least
     if peak == "peak_torque":
         assert summary["torque_peak"] == pytest.approx(least, rel=1e-6)
 
@@ -152,11 +153,11 @@ def test_optimal_requirements_rows_pair_the_two_objectives_by_final_time():
     points = pd.DataFrame(
         [
             {"ocp.mayer": "peak_torque + x", "parameters.final_time": 100.0, "status": "optimal"}
-            | {"torque_peak": 2252.4, "power_peak": 700.0},
+            | {"parameter_peak_torque": 2252.4, "parameter_peak_power": 700.0},
             {"ocp.mayer": "peak_power + x", "parameters.final_time": 100.0, "status": "optimal"}
-            | {"torque_peak": 3000.0, "power_peak": 450.5},
+            | {"parameter_peak_torque": 3000.0, "parameter_peak_power": 450.5},
             {"ocp.mayer": "peak_torque + x", "parameters.final_time": 50.0, "status": "infeasible"}
-            | {"torque_peak": 1.0, "power_peak": 1.0},
+            | {"parameter_peak_torque": 1.0, "parameter_peak_power": 1.0},
         ]
     )
     rows = optimal_requirements(points)

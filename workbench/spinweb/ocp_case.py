@@ -82,7 +82,7 @@ class WebOCPCase(OCPCase):
         """Web figures for the JSON summary: switch time, torque peak, dense peak power Mω and
         ω_min, the least arm tension nN (the taut-arm model needs nN ≥ 0) and, for a cost of
         the torque alone without path constraints, the minimum-principle check of the torque
-        against its switching function."""
+        against its switching function; each static parameter's optimum as ``parameter_NAME``."""
         p = self.parameters.constants()
         dense = [dense_values(phase) for phase in solution.phases]
         omega_min = min(values["omega"].min() for values in dense)
@@ -104,6 +104,7 @@ class WebOCPCase(OCPCase):
                 solution, MODELS["hub-coiled"], REGIMES, (TORQUE,), p, "nN"
             ),
             "switching_violation": violation if checkable else None,
+            **{f"parameter_{name}": value for name, value in solution.parameters.items()},
         }
 
 

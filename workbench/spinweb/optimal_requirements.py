@@ -18,21 +18,23 @@ from .torque_requirements import RequirementCurve
 
 #: The sweep axes: the objective (``ocp.mayer``) and the deployment time.
 OBJECTIVE, FINAL_TIME = "ocp.mayer", "parameters.final_time"
-#: Which stored figure each objective minimises (by the name its expression starts with).
+#: The figure each objective minimises (by the name its expression starts with): the optimum of
+#: its static parameter, which bounds the torque or M ω at every node.
 PEAKS = {"peak_torque": "torque_peak", "peak_power": "power_peak"}
 
 
 def optimal_requirements(points: pd.DataFrame) -> pd.DataFrame:
     """One row per t_f from the sweep's points (columns OBJECTIVE, FINAL_TIME, ``status`` and
-    the stored metrics): the least peak torque and peak power (NaN where a run is not optimal)
-    and the status of each run."""
+    the stored metrics, ``parameter_peak_torque`` and ``parameter_peak_power`` among them): the
+    least peak torque and peak power (NaN where a run is not optimal) and each run's status."""
     rows: dict[float, dict] = {}
     for _, point in points.iterrows():
         final_time = float(point[FINAL_TIME])
         row = rows.setdefault(final_time, {"final_time": final_time})
         peak = next(name for name in PEAKS if str(point[OBJECTIVE]).startswith(name))
         optimal = point["status"] == "optimal"
-        row[PEAKS[peak]] = float(point[PEAKS[peak]]) if optimal else float("nan")
+        value = point[f"parameter_{peak}"]
+        row[PEAKS[peak]] = float(value) if optimal else float("nan")
         row[f"{peak}_status"] = point["status"]
     return pd.DataFrame(sorted(rows.values(), key=lambda row: row["final_time"]))
 
