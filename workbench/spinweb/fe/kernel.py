@@ -58,10 +58,10 @@ from workbench.spinweb.fe.elements import (
     switch_energy_errors,
     switch_inverse_masses,
 )
-from workbench.spinweb.fe.parallel import Partition, PartWork, parallel_step
+from workbench.spinweb.fe.parallel import PartWork, parallel_step
 from workbench.spinweb.fe.torque_codes import TorqueProgram, evaluate_torque
 
-__all__ = ["ATTACHED", "CONTACT", "FREE", "Partition", "PartWork", "run_loop"]
+__all__ = ["ATTACHED", "CONTACT", "FREE", "run_loop"]
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1
