@@ -14,6 +14,7 @@ from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.transcription import MeshGeometry
 from workbench.spinweb import hub_coiled as hc
 from workbench.spinweb.case import load_case
+from workbench.spinweb.limit_diagnosis import limit_blame
 from workbench.spinweb.ocp import COIL_OFF, STRAIGHT, web_ocp
 from workbench.spinweb.optimal_requirements import optimal_requirements
 from workbench.tomlfile import read_toml
@@ -184,3 +185,15 @@ def test_a_free_final_time_weighed_against_the_torque_lies_between_the_bounds():
         weights = MeshGeometry.of(phase.mesh).node_weight * (phase.tf - phase.t0)
         quadrature += float(weights @ phase.controls[0] ** 2)
     assert solution.objective - 2e5 * t_f == pytest.approx(quadrature, rel=1e-9)
+
+
+def test_the_diagnosis_blames_an_infeasible_power_limit_and_not_a_feasible_one():
+    """300 W cannot hold ω ≥ π/20 (the elastic solve needs an ω slack with the limit and none
+    without it); at the shipped 400 W nothing stated is violated, so nothing is blamed."""
+    case = load_case(CASES / "web-power-limited.toml")
+    assert limit_blame(case.parameters, case.ocp) is None
+    (power,) = case.ocp.path
+    strict = case.ocp.model_copy(update={"path": [power.model_copy(update={"upper": 300.0})]})
+    assert limit_blame(case.parameters, strict) == (
+        "without power every stated constraint can be met: power makes it infeasible"
+    )
