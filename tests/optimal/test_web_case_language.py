@@ -142,6 +142,8 @@ def _web_case(**ocp):
         ({"path": [{"expr": "nN", "lower": "1e999"}]}, "[ocp].path[0]", "lower is +inf"),
         ({"boundary": [{"expr": "final(omega)", "upper": "-inf"}]}, "[ocp].boundary[0]", "-inf"),
         ({"cost": "torque", "lagrange": "torque^2"}, "[ocp]", "not both"),
+        ({"parameters": {"peak": {"lower": 5.0, "upper": 1.0}}}, "[ocp]", "swap them"),
+        ({"parameters": {"nN": {"lower": 0.0, "upper": 1.0}}}, "[ocp].parameters.nN", "derived"),
         ({"lagrange": 3}, "[ocp]", "lagrange"),
     ],
 )

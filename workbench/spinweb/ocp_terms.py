@@ -27,7 +27,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from workbench.errors import InputError
 from workbench.mathns import NUMPY, MathNamespace
@@ -63,6 +63,12 @@ class ParameterSpec(BaseModel):
     lower: float
     upper: float
     guess: float | None = None
+
+    @model_validator(mode="after")
+    def _ordered(self) -> ParameterSpec:
+        if self.lower > self.upper:
+            raise ValueError(f"lower ({self.lower:g}) exceeds upper ({self.upper:g}); swap them")
+        return self
 
 
 class BolzaTerms(BaseModel):
@@ -153,7 +159,11 @@ class TermBuilder:
         problem, constants = self.problem, self.problem.constants
         for name, spec in terms.parameters.items():
             if name in constants or name in QUANTITIES:
-                raise InputError(f"[ocp].parameters.{name}", "is a name taken", "rename it")
+                raise InputError(
+                    f"[ocp].parameters.{name}",
+                    "is already a web parameter or a derived quantity",
+                    "rename it",
+                )
             problem.add_parameter(name, spec.lower, spec.upper, guess=spec.guess)
         for phase in problem.phases:
             if lagrange is not None:
