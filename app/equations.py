@@ -150,17 +150,31 @@ def _dynamics(data: dict[str, Any]) -> list[Paragraph]:
     return _document(SPOOL_COILED if kind == "spool-coiled" else HUB_COILED)
 
 
+def _written_terms(ocp: dict[str, Any]) -> list[Paragraph]:
+    """The cost and constraints a web case writes in the expression language, as code."""
+    terms: list[Paragraph] = []
+    if "lagrange" in ocp:
+        terms.append(("• running cost ", Math("L"), " = ", Code(str(ocp["lagrange"]))))
+    if "mayer" in ocp:
+        terms.append(("• end cost ", Code(str(ocp["mayer"]))))
+    for kind in ("path", "boundary"):
+        for item in ocp.get(kind, []):
+            terms.append((f"• {kind} constraint ", Code(str(item))))
+    return terms
+
+
 def _web_ocp(data: dict[str, Any]) -> list[Paragraph]:
     p, ocp = data.get("parameters", {}), data.get("ocp", {})
+    written = _written_terms(ocp)
     cost = r"J = \int_0^{t_f} M^2\,dt"
     if ocp.get("cost") == "torque-and-rate":
         weight = _number(ocp.get("rate_weight", 0.0), "")
         cost = rf"J = \int_0^{{t_f}} \big(M^2 + w(\omega-\omega_f)^2\big)\,dt, \quad w = {weight}"
     t_f = r"\text{free}" if ocp.get("free_final_time") else _number(_value(p, "final_time"), "s")
     torque_unit = r"N\,m"
+    stated = [prose("**Cost and constraints** written in the case:"), *written]
     return [
-        prose("**Cost** (Eq. 3.44):"),
-        display(cost),
+        *(stated if written else [prose("**Cost** (Eq. 3.44):"), display(cost)]),
         prose(
             r"""**Constraints**: two phases (coil-off, then straight arms) linked by continuity of
             $(\omega, \alpha, \dot\alpha)$ at the free switch time $\alpha = -\pi/2$;"""

@@ -3,15 +3,17 @@
 Ours: ``workbench.ps.solve.solve`` with hp refinement from the first mesh and with the solver
 settings of ``web-case1.toml`` (the full pipeline: guess simulation, every mesh pass).  Its final
 objective is the reference.  Each peer then climbs a ladder of fixed meshes until its objective
-is within ``--accuracy`` (1e-5) relative of ours; the first mesh that gets there is the one it
-needed, and its wall time (guess, model build, discretisation, solve; imports excluded) is
-compared with ours.  Every solve runs in its own process under ``--timeout`` seconds.
+is within its accuracy of ours (``ACCURACY``: 2e-5 for pyomo.dae, which settles 1.1e-5 above
+the optimum and never reaches 1e-5; 1e-5 for dymos; ``--accuracy`` overrides both); the first
+mesh that gets there is the one it needed, and its wall time (guess, model build,
+discretisation, solve; imports excluded) is compared with ours.  Every solve runs in its own
+process under ``--timeout`` seconds (``--dymos-timeout`` for dymos, long enough to finish).
 
-    .venv/bin/python benchmarks/peers/bench_peers.py            # everything (tens of minutes)
+    .venv/bin/python benchmarks/peers/bench_peers.py            # everything (an hour or more)
     .venv/bin/python benchmarks/peers/bench_peers.py --tools ours,pyomo.dae --timeout 120
 
-Targets (issue 4): ours ≥ 10x faster than dymos and ≥ 3x faster than pyomo.dae at equal
-accuracy.  Progress goes to stderr, the table to stdout.
+Targets (issues 4, 20): ours ≥ 10x faster than dymos and ≥ 3x faster than pyomo.dae at those
+accuracies.  Progress goes to stderr, the table to stdout.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ DYMOS_LADDER = [(16, 96, 3), (32, 192, 3), (32, 192, 5), (64, 192, 5), (64, 384,
 #: ScipyOptimizeDriver (SLSQP, dense) is only tried on the coarsest grid: it needs minutes there.
 SLSQP_LADDER = [(4, 12, 3)]
 TARGETS = {"dymos": 10.0, "pyomo.dae": 3.0}
+ACCURACY = {"dymos": 1e-5, "pyomo.dae": 2e-5}
 TOOLS = ("ours", "pyomo.dae", "dymos radau", "dymos gauss-lobatto", "dymos slsqp")
 
 console = Console(stderr=True)
@@ -146,7 +149,10 @@ def main(
         ",".join(TOOLS)
     ),
     timeout: Annotated[float, typer.Option(help="seconds allowed per solve")] = 240.0,
-    accuracy: Annotated[float, typer.Option(help="relative objective gap to ours")] = 1e-5,
+    dymos_timeout: Annotated[float, typer.Option(help="seconds per dymos solve")] = 3600.0,
+    accuracy: Annotated[
+        float | None, typer.Option(help="relative objective gap to ours (default ACCURACY)")
+    ] = None,
     worker: Annotated[str | None, typer.Option(hidden=True)] = None,
     spec: Annotated[str, typer.Option(hidden=True)] = "0,0,0",
 ) -> None:
@@ -175,11 +181,14 @@ def main(
         "dymos gauss-lobatto": DYMOS_LADDER,
         "dymos slsqp": SLSQP_LADDER,
     }
+    family = {tool: "dymos" if tool.startswith("dymos") else tool for tool in TOOLS}
+    within = {tool: accuracy or ACCURACY.get(family[tool], 1e-5) for tool in TOOLS}
     for tool in (t for t in chosen if t != "ours"):
         needed[tool] = None
+        allowed = dymos_timeout if family[tool] == "dymos" else timeout
         for step in ladders[tool]:
             console.print(f"[bold]{tool}[/bold] {step} ...")
-            row = _launch(tool, step, timeout)
+            row = _launch(tool, step, allowed)
             rows.append(row)
             last_rows[tool] = row
             difference = relative_difference(row["objective"], reference)
@@ -187,40 +196,41 @@ def main(
                 f"    {row['status']}: J = {row['objective']:.9g} (rel {difference:.2e}), "
                 f"{row['seconds']:.1f} s"
             )
-            if row["status"] == "optimal" and difference <= accuracy:
+            if row["status"] == "optimal" and difference <= within[tool]:
                 needed[tool] = row
                 break
             if row["status"] == "timeout":
                 break  # finer meshes take longer still
     print(f"\nweb case 1, reference J = {reference:.9g} N^2 m^2 s (ours, {ours['status']})")
     _print_table(rows, reference, ours_seconds)
-    first = _first_within(ours["passes"], reference, accuracy)
     print(f"\nours: {ours_seconds:.1f} s for the whole pipeline ({len(ours['passes'])} passes)")
-    if first is not None:
-        print(
-            f"ours: first pass within {accuracy:g}: {first['nodes']} nodes after "
-            f"{first['at']:.1f} s (known only after the fact)"
-        )
-    print(f"\nat equal accuracy ({accuracy:g} relative), peer time / ours (whole pipeline):")
+    for level in sorted({within[tool] for tool in needed}):
+        first = _first_within(ours["passes"], reference, level)
+        if first is not None:
+            print(
+                f"ours: first pass within {level:g}: {first['nodes']} nodes after "
+                f"{first['at']:.1f} s (known only after the fact)"
+            )
+    print("\npeer time / ours (whole pipeline), each peer at its accuracy:")
     for tool, row in needed.items():
-        target = TARGETS["dymos" if tool.startswith("dymos") else tool]
+        target = TARGETS[family[tool]]
         if row is None:
             last = last_rows[tool]
             if last["status"] == "timeout":
                 bound = last["seconds"] / ours_seconds
                 verdict = "met" if bound >= target else "undecided"
                 print(
-                    f"  {tool:<22} not within {accuracy:g} before the {timeout:g} s timeout "
+                    f"  {tool:<22} not within {within[tool]:g} before its timeout "
                     f"({last['mesh']}): ratio > {bound:.1f} (target {target:g}x: {verdict})"
                 )
             else:
-                print(f"  {tool:<22} never within {accuracy:g} on its ladder (see table)")
+                print(f"  {tool:<22} never within {within[tool]:g} on its ladder (see table)")
             continue
         ratio = row["seconds"] / ours_seconds
         verdict = "met" if ratio >= target else "NOT met"
         print(
-            f"  {tool:<22} {row['mesh']} ({row['nodes']} nodes): {row['seconds']:.1f} s, "
-            f"ratio {ratio:.1f} (target {target:g}x: {verdict})"
+            f"  {tool:<22} within {within[tool]:g}: {row['mesh']} ({row['nodes']} nodes): "
+            f"{row['seconds']:.1f} s, ratio {ratio:.1f} (target {target:g}x: {verdict})"
         )
 
 

@@ -137,3 +137,13 @@ def test_hostile_text_is_escaped_text_in_formulas_and_code_in_the_page():
     # what the converter would turn into markup or a link is refused, not passed on
     assert to_mathml(r"\text{<script>alert(1)</script>}") is None
     assert to_mathml(r"\href{javascript:alert(1)}{x}") is None
+
+
+def test_a_written_web_cost_is_shown_as_written():
+    """Case 3 writes its cost in the expression language: the page shows that text, not the
+    ∫M² of the built-in shorthand."""
+    _, data = _edited("cases/web-case3.toml", "parameters/omega_min/value", "0.3")
+    pieces = [piece for paragraph in case_equations(data) for piece in paragraph]
+    assert Code(data["ocp"]["lagrange"]) in pieces
+    assert "omega_f" in data["ocp"]["lagrange"]
+    assert r"J = \int_0^{t_f} M^2\,dt" not in [p.tex for p in pieces if isinstance(p, Math)]

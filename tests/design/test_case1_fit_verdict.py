@@ -27,4 +27,4 @@ def test_closed_loop_mk_power_fit_of_case_1_fails_omega_min_and_final_omega():
         record.metrics["final_omega_error"] + record.trajectories["optimal"]["omega"].iloc[-1],
         rel=1e-9,
     )
-    assert "omega_min (value 0.148994 rad/s" in record.message
+    assert f"omega_min (value {verdicts['omega_min']['value']:.6g} rad/s" in record.message

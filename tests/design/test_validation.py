@@ -6,7 +6,7 @@ import pytest
 from workbench.laws import make_law
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.figures import law_comparison_figure
-from workbench.spinweb.design.validation import validate
+from workbench.spinweb.design.validation import TORQUE_END_SHARE, validate
 from workbench.spinweb.requirements import RequirementsSection, resolve
 
 
@@ -61,7 +61,10 @@ def test_torque_switched_off_early_leaves_an_undamped_arm_oscillation(power_refe
     """M = 3 kN m until t = 12 s (arms just straight, still swinging), then none."""
     law = make_law("tabulated", times=[0.0, 12.0, 12.5], torques=[3000.0, 3000.0, 0.0])
     metrics = validate(law, power_reference).metrics
-    assert metrics["torque_end_time"] == pytest.approx(12.5, abs=0.01)
+    # |M| falls through TORQUE_END_SHARE of its 3 kN m peak at 12.5 - 0.5 * share s; the run's
+    # output samples find it to their spacing (about 0.01 s here)
+    crossing = 12.5 - 0.5 * TORQUE_END_SHARE
+    assert metrics["torque_end_time"] == pytest.approx(crossing, abs=0.01)
     assert metrics["residual_alpha_amplitude"] > 0.05
     assert metrics["residual_decays"] == 0.0  # no damping: a harmonic oscillator
 
