@@ -85,7 +85,8 @@ def test_the_shipped_sweeps_load_and_expand():
     from batch_helpers import ROOT
 
     case1 = load_sweep(ROOT / "problems" / "sweeps" / "case1-omega.toml")
-    assert case1.command == "solve" and len(case1.points) == 9 and not case1.warm_start
+    assert case1.command == "solve" and len(case1.points) == 9 and case1.warm_start
+    assert [p.neighbour for p in case1.points[3:6]] == [None, 3, 4]  # chains along omega_f
     omega_f = [p.values["parameters.omega_f"] for p in case1.points[:3]]
     assert omega_f[1] == pytest.approx(0.3 * 3.141592653589793, rel=1e-12)  # case 1's ω_f
     assert case1.points[4].case["parameters"]["omega_min"]["value"] == 3.141592653589793 / 20
