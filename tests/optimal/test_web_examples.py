@@ -49,9 +49,22 @@ def test_the_power_limit_raises_the_optimum_and_holds_at_and_between_the_nodes(c
         torque, omega = phase.controls[0], phase.states[0]
         assert (torque * omega).max() <= 400.0 * (1 + 1e-6)
         dense = _dense(phase)
-        # between the nodes the polynomials overshoot at the junctions (1% on this first mesh,
-        # 6.8e-4 on the refined one: refinement watches state bounds, not path constraints)
+        # between the nodes the polynomials overshoot at the junctions (1% on this first mesh;
+        # refinement removes it, see the refined test below)
         assert (dense["torque"] * dense["omega"]).max() <= 400.0 * (1 + 2e-2)
+
+
+def test_the_refined_power_limited_optimum_holds_its_limit_between_the_nodes():
+    """With refinement (which splits a segment where a path constraint's interpolant passes its
+    bound by more than mesh_tol relative), P = M ω ≤ 400 W holds on the dense interpolation to
+    1e-6 relative, and the optimum stays above case 1's exactly feasible one (57554782.15)."""
+    case = load_case(CASES / "web-power-limited.toml")
+    solution = case.solve(SolveOptions(**case.solver.options()))
+    assert solution.status == "optimal"
+    assert solution.objective > (1 + 1e-4) * 57554782.15
+    for phase in solution.phases:
+        dense = _dense(phase, per_node=200)
+        assert (dense["torque"] * dense["omega"]).max() <= 400.0 * (1 + 1e-6)
 
 
 def test_the_rate_limit_raises_the_optimum_and_bounds_the_torque_rate(case1):

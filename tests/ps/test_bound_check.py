@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from workbench.ocp.model import Mesh
-from workbench.ps.bound_check import phase_violations
+from workbench.ocp.model import Mesh, Problem
+from workbench.ps.bound_check import path_violations, phase_violations
 from workbench.ps.lgl import lgl_rule
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.ps.refine import refine_mesh
@@ -45,3 +45,18 @@ def test_segment_leaving_its_bound_is_split_where_it_leaves_most():
     mesh = refine_mesh(phase, np.zeros(1), SolveOptions(), violations=violations)
     assert mesh.segments == 2
     assert mesh.fractions[1] == pytest.approx(violations[1][0])
+
+
+def test_a_path_constraint_met_at_the_nodes_is_judged_between_them():
+    """The same kinked x as a path constraint 10·x ≥ 0 (no state bound): its excursion is the
+    interpolant's dip times 10, relative to max(1, |bound|) = 1, found where the dip is."""
+    problem = Problem("kink")
+    phase = problem.add_phase("p", initial_time=0.0, final_time=1.0, segments=1, nodes=5)
+    x = phase.add_state("x")
+    phase.set_dynamics({"x": 0.0 * x})
+    phase.add_path(10.0 * x, lower=0.0)
+    solution = kinked_phase()
+    worst, where = path_violations(problem, solution, np.zeros(0))
+    state_worst, state_where = phase_violations(solution, np.array([0.0]), np.array([np.inf]))
+    assert worst[0] == pytest.approx(10.0 * state_worst[0], rel=1e-12)
+    assert where[0] == pytest.approx(state_where[0], abs=1e-12)

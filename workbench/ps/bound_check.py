@@ -1,4 +1,4 @@
-"""State bounds between the nodes: where the interpolating polynomials leave a bound.
+"""State bounds and path constraints between the nodes: where the interpolants leave them.
 
 The NLP enforces a state bound (e.g. ω ≥ ω_min, Eq. 3.47) at the nodes only.  Where the bound
 becomes active or inactive inside a segment (a junction), the segment's polynomial has to follow a
@@ -14,6 +14,7 @@ import numpy as np
 
 from workbench.ocp.model import Problem
 from workbench.ps.lgl import lgl_rule
+from workbench.ps.numeric import PhaseFunctions
 from workbench.ps.solution import PhaseSolution, Solution
 
 #: Sample points per segment, evenly spaced in τ (ends included).
@@ -74,11 +75,61 @@ def control_junctions(solution: Solution) -> dict[str, tuple[np.ndarray, np.ndar
     return found
 
 
+def path_violations(
+    problem: Problem, phase: PhaseSolution, params: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(largest excursion, phase fraction where it occurs) of the phase's path constraints
+    (Eq. 3.60, imposed at the nodes only) on the dense interpolant, per segment; each excursion
+    relative to max(1, |the bound it passes|), so a 400 W power limit is held to tol × 400 W."""
+    segments = phase.mesh.segments
+    constraints = problem.phase(phase.name).path
+    if not constraints:
+        return np.zeros(segments), np.zeros(segments)
+    lower = np.array([c.bound.lower for c in constraints])[:, None]
+    upper = np.array([c.bound.upper for c in constraints])[:, None]
+    samples, owner = [], []
+    for k, degree in enumerate(phase.mesh.degrees):
+        tau = np.linspace(-1.0, 1.0, SAMPLES_PER_NODE * (degree + 1))
+        samples.append(phase.t0 + (phase.tf - phase.t0) * phase._segment_fractions(k, tau))
+        owner.append(np.full(len(tau), k))
+    t, owner = np.concatenate(samples), np.concatenate(owner)
+    dense = phase.interpolate(np.clip(t, phase.t0, phase.tf))
+    x = np.array([dense[name] for name in phase.state_names]).reshape(-1, len(t))
+    u = np.array([dense[name] for name in phase.control_names]).reshape(-1, len(t))
+    functions = PhaseFunctions(problem, problem.phase(phase.name))
+    values = functions.along(functions.path, x, u, params, t)
+    with np.errstate(invalid="ignore"):
+        below = np.where(np.isfinite(lower), (lower - values) / np.maximum(1, abs(lower)), 0)
+        above = np.where(np.isfinite(upper), (values - upper) / np.maximum(1, abs(upper)), 0)
+    # a point where a constraint cannot be evaluated (NaN) judges nothing
+    column = np.nan_to_num(np.max(np.maximum(below, above), axis=0), nan=0.0)
+    worst, where = np.zeros(segments), np.zeros(segments)
+    fraction = (t - phase.t0) / (phase.tf - phase.t0)
+    for k in range(segments):
+        mine = np.flatnonzero(owner == k)
+        i = mine[int(np.argmax(column[mine]))]
+        worst[k], where[k] = max(float(column[i]), 0.0), fraction[i]
+    return worst, where
+
+
+def _worse(
+    first: tuple[np.ndarray, np.ndarray], second: tuple[np.ndarray, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment, the larger excursion of the two and where it occurs."""
+    take = second[0] > first[0]
+    return np.where(take, second[0], first[0]), np.where(take, second[1], first[1])
+
+
 def segment_violations(
     problem: Problem, solution: Solution
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """:func:`phase_violations` of every phase of ``solution``."""
+    """Per phase, the worse of :func:`phase_violations` (state bounds) and
+    :func:`path_violations` (path constraints) in each segment."""
+    params = np.array(list(solution.parameters.values()), dtype=float)
     return {
-        phase.name: phase_violations(phase, *_bounds(problem, phase.name))
+        phase.name: _worse(
+            phase_violations(phase, *_bounds(problem, phase.name)),
+            path_violations(problem, phase, params),
+        )
         for phase in solution.phases
     }

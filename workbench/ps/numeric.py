@@ -59,6 +59,14 @@ class PhaseFunctions:
         )
 
     @cached_property
+    def path(self) -> ca.Function:
+        """The phase's path-constraint expressions g(x, u, p, t), one row per constraint."""
+        x, u, p, t, env = self._symbols
+        rows = [constraint.expr.evaluate(env, casadi_namespace()) for constraint in self.phase.path]
+        rows = [row if isinstance(row, ca.SX) else ca.SX(row) for row in rows]
+        return ca.Function("g", [x, u, p, t], [ca.vertcat(*rows) if rows else ca.SX(0, 1)])
+
+    @cached_property
     def control_gradient(self) -> ca.Function:
         """∂H/∂u = L_u + λᵀ f_u, the switching function of each control (Pontryagin)."""
         x, u, p, t, _ = self._symbols
