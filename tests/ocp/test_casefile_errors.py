@@ -33,6 +33,10 @@ def _write(tmp_path, text: str) -> Path:
             ("lower = 1e-4, upper = 3.14", "lower = 4.0, upper = 3.14"),
             ["controls.theta", "exceeds upper"],
         ),
+        (  # an infinite lower bound: IPOPT crashed on the NLP it made
+            ("lower = 1e-4, upper = 3.14", "lower = 1e999, upper = 1e999"),
+            ["controls.theta", "no value meets it"],
+        ),
         (("g = 9.80665", "g = nan"), ["constants.g", "NaN"]),
         (("upper = 10.0, guess", "upper = nan, guess"), ["final_time.upper", "NaN"]),
         (("segments = 4", "segmets = 4"), ["segmets", "extra"]),

@@ -345,12 +345,7 @@ def constraint_from_spec(
     ``field``."""
     builder = _Builder(None, "")
     builder.constants = dict(constants)
-    constraint = builder.constraint(expr, item, field)
-    if constraint.bound.lower == math.inf or constraint.bound.upper == -math.inf:
-        raise InputError(
-            field, "lower is +inf or upper is -inf: no value meets it", "give finite bounds"
-        )
-    return constraint
+    return builder.constraint(expr, item, field)
 
 
 @dataclass

@@ -56,6 +56,10 @@ class Bound:
             raise InputError(
                 where, f"lower bound {lower:g} exceeds upper bound {upper:g}", "swap them"
             )
+        if lower == math.inf or upper == -math.inf:  # e.g. "1e999": IPOPT crashed on it
+            raise InputError(
+                where, "lower is +inf or upper is -inf: no value meets it", "give finite bounds"
+            )
 
     @property
     def fixed(self) -> bool:
