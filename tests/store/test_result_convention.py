@@ -78,7 +78,7 @@ def test_instances_satisfy_the_protocol_and_their_kind_success_rule():
         (_simulation("hub_reversed"), True),
         (_simulation("diverged"), False),
         (BatchResult("ok", "m", frame, 10), True),
-        (Comparison("ok", "m", frame, None, 0.0, 0.0), True),
+        (Comparison("ok", "m", frame, None, 0.0, 0.0, 1.0, None), True),
         (RequirementCurve("incomplete", "m", frame), False),
         (DesignAdvice("no_robust_scale", "m", 1.0, None, None, 0.25, 0.95, frame), False),
         (SweepReport("s", "ok", "m", statuses={0: "optimal"}), True),
