@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -93,6 +93,7 @@ class OCPSection(BolzaTerms):
     ``cost`` (:data:`COST_PRESETS`); with neither, ∫ M² dt.
     """
 
+    default_lagrange: ClassVar[str] = COST_PRESETS["torque"]
     cost: Literal["torque", "torque-and-rate"] | None = None
     rate_weight: float = Field(0.0, ge=0, description="w of the case-3 cost [N² m² s² / rad²]")
     free_final_time: bool = False
@@ -114,13 +115,11 @@ class OCPSection(BolzaTerms):
 
     @property
     def integrand(self) -> str | None:
-        """The Lagrange integrand: ``cost``'s preset, else ``lagrange``; ∫ M² when neither it
-        nor ``mayer`` is given."""
+        """The Lagrange integrand: ``cost``'s preset, else as :class:`~.ocp_terms.BolzaTerms`
+        (∫ M² when neither ``lagrange`` nor ``mayer`` is given)."""
         if self.cost is not None:
             return COST_PRESETS[self.cost]
-        if self.lagrange is None and self.mayer is None:
-            return COST_PRESETS["torque"]
-        return self.lagrange
+        return super().integrand
 
 
 def check_total_nodes(total: int) -> None:

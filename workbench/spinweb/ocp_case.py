@@ -99,7 +99,6 @@ class WebOCPCase(OCPCase):
             and self.problem.mayer is None
             and not any(phase.path for phase in self.problem.phases)
         )
-        violation = switching_violation(solution, self.parameters.torque_bound)
         return {
             "switch_time": solution.phase(COIL_OFF).tf,
             "final_time": solution.phases[-1].tf,
@@ -110,7 +109,9 @@ class WebOCPCase(OCPCase):
             "tension_min": dense_minimum(
                 solution, MODELS["hub-coiled"], REGIMES, (TORQUE,), p, "nN"
             ),
-            "switching_violation": violation if checkable else None,
+            "switching_violation": (
+                switching_violation(solution, self.parameters.torque_bound) if checkable else None
+            ),
             **{f"parameter_{name}": value for name, value in solution.parameters.items()},
         }
 

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -82,6 +82,16 @@ class BolzaTerms(BaseModel):
     path: list[PathSpec] = []
     boundary: list[ConstraintSpec] = []
     torque_rate_bound: float | None = Field(None, gt=0, description="|dM/dt| bound [N m/s]")
+    #: The case kind's cost when the file states neither ``lagrange`` nor ``mayer``.
+    default_lagrange: ClassVar[str]
+
+    @property
+    def integrand(self) -> str | None:
+        """The Lagrange integrand: ``lagrange``, or :attr:`default_lagrange` when the file
+        states no cost at all."""
+        if self.lagrange is None and self.mayer is None:
+            return self.default_lagrange
+        return self.lagrange
 
 
 def parameter_constants(params: WebParameters) -> dict[str, float]:

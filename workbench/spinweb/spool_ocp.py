@@ -72,19 +72,13 @@ class SpoolOCPSection(BolzaTerms):
     """The ``[ocp]`` table of a spool optimal-control case file (cost and constraints as in
     :class:`~.ocp_terms.BolzaTerms`; with neither lagrange nor mayer, :data:`SPOOL_COST`)."""
 
+    default_lagrange: ClassVar[str] = SPOOL_COST
     tension_bound: float = Field(2e4, gt=0, description="nN_max [N]")
     phi_bound: float = Field(1.5, gt=0, description="|φ| bound keeping the NLP bounded [rad]")
     rate_bound: float = Field(10.0, gt=0, description="|φ̇| and L̇ bound [rad/s, m/s]")
     omega_upper: float = Field(10.0, gt=0)
     mesh: PhaseMesh = PhaseMesh(segments=40, nodes=6)
     guess: SpoolGuessLaw = SpoolGuessLaw()
-
-    @property
-    def integrand(self) -> str | None:
-        """The Lagrange integrand: ``lagrange``, or :data:`SPOOL_COST` when no cost is given."""
-        if self.lagrange is None and self.mayer is None:
-            return SPOOL_COST
-        return self.lagrange
 
 
 def _vector_field(p) -> Any:
