@@ -17,8 +17,15 @@ from workbench.ps.lgl import lgl_rule
 from workbench.ps.numeric import PhaseFunctions
 from workbench.ps.solution import PhaseSolution, Solution
 
-#: Sample points per segment, evenly spaced in τ (ends included).
+#: Sample points per segment and node, evenly spaced in τ (ends included).
 SAMPLES_PER_NODE = 12
+
+
+def segment_samples(phase: PhaseSolution):
+    """(segment k, its sample points τ in [-1, 1], their phase fractions) of every segment."""
+    for k, degree in enumerate(phase.mesh.degrees):
+        tau = np.linspace(-1.0, 1.0, SAMPLES_PER_NODE * (degree + 1))
+        yield k, tau, phase.segment_fractions(k, tau)
 
 
 def _bounds(problem: Problem, phase_name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -36,17 +43,13 @@ def phase_violations(
     worst = np.zeros(phase.mesh.segments)
     where = np.zeros(phase.mesh.segments)
     node_values = phase.controls if controls else phase.states
-    for k, degree in enumerate(phase.mesh.degrees):
-        tau = np.linspace(-1.0, 1.0, SAMPLES_PER_NODE * (degree + 1))
-        values = (
-            node_values[:, phase.segment_nodes[k]] @ lgl_rule(degree).interpolation_matrix(tau).T
-        )
+    for k, tau, fractions in segment_samples(phase):
+        rule = lgl_rule(phase.mesh.degrees[k])
+        values = node_values[:, phase.segment_nodes[k]] @ rule.interpolation_matrix(tau).T
         excursion = np.maximum(lower[:, None] - values, values - upper[:, None])
         column = np.max(excursion, axis=0)
         i = int(np.argmax(column))
-        worst[k] = max(float(column[i]), 0.0)
-        a, b = phase.mesh.fractions[k], phase.mesh.fractions[k + 1]
-        where[k] = a + (b - a) * (tau[i] + 1.0) / 2.0
+        worst[k], where[k] = max(float(column[i]), 0.0), fractions[i]
     return worst, where
 
 
@@ -88,11 +91,11 @@ def path_violations(
     lower = np.array([c.bound.lower for c in constraints])[:, None]
     upper = np.array([c.bound.upper for c in constraints])[:, None]
     samples, owner = [], []
-    for k, degree in enumerate(phase.mesh.degrees):
-        tau = np.linspace(-1.0, 1.0, SAMPLES_PER_NODE * (degree + 1))
-        samples.append(phase.t0 + (phase.tf - phase.t0) * phase._segment_fractions(k, tau))
+    for k, tau, fractions in segment_samples(phase):
+        samples.append(fractions)
         owner.append(np.full(len(tau), k))
-    t, owner = np.concatenate(samples), np.concatenate(owner)
+    fraction, owner = np.concatenate(samples), np.concatenate(owner)
+    t = phase.t0 + (phase.tf - phase.t0) * fraction
     dense = phase.interpolate(np.clip(t, phase.t0, phase.tf))
     x = np.array([dense[name] for name in phase.state_names]).reshape(-1, len(t))
     u = np.array([dense[name] for name in phase.control_names]).reshape(-1, len(t))
@@ -104,7 +107,6 @@ def path_violations(
     # a point where a constraint cannot be evaluated (NaN) judges nothing
     column = np.nan_to_num(np.max(np.maximum(below, above), axis=0), nan=0.0)
     worst, where = np.zeros(segments), np.zeros(segments)
-    fraction = (t - phase.t0) / (phase.tf - phase.t0)
     for k in range(segments):
         mine = np.flatnonzero(owner == k)
         i = mine[int(np.argmax(column[mine]))]

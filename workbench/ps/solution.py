@@ -47,10 +47,11 @@ class PhaseSolution:
     def node_time(self) -> np.ndarray:
         fractions = [0.0]
         for k, degree in enumerate(self.mesh.degrees):
-            fractions.extend(self._segment_fractions(k, lgl_rule(degree).nodes)[1:])
+            fractions.extend(self.segment_fractions(k, lgl_rule(degree).nodes)[1:])
         return self.t0 + (self.tf - self.t0) * np.asarray(fractions)
 
-    def _segment_fractions(self, k: int, tau: np.ndarray) -> np.ndarray:
+    def segment_fractions(self, k: int, tau: np.ndarray) -> np.ndarray:
+        """Phase fractions (0 at t0, 1 at tf) of the points ``tau`` in [-1, 1] of segment k."""
         a, b = self.mesh.fractions[k], self.mesh.fractions[k + 1]
         return a + (b - a) * (tau + 1.0) / 2.0
 
