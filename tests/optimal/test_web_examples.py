@@ -14,7 +14,7 @@ from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.transcription import MeshGeometry
 from workbench.spinweb import hub_coiled as hc
 from workbench.spinweb.case import load_case
-from workbench.spinweb.limit_diagnosis import limit_blame
+from workbench.spinweb.diagnosis import diagnose, limit_blame
 from workbench.spinweb.ocp import COIL_OFF, STRAIGHT, web_ocp
 from workbench.spinweb.optimal_requirements import optimal_requirements
 from workbench.tomlfile import read_toml
@@ -207,6 +207,7 @@ def test_the_diagnosis_blames_an_infeasible_power_limit_and_not_a_feasible_one()
     assert limit_blame(case.parameters, case.ocp) is None
     (power,) = case.ocp.path
     strict = case.ocp.model_copy(update={"path": [power.model_copy(update={"upper": 300.0})]})
-    assert limit_blame(case.parameters, strict) == (
-        "without power every stated constraint can be met: power makes it infeasible"
-    )
+    budget, elastic, blame = diagnose(case.parameters, strict)
+    assert budget.endswith("(within budget)")
+    assert "omega >= omega_min misses by" in elastic
+    assert blame == "without power every stated constraint can be met: power makes it infeasible"

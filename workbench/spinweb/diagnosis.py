@@ -14,6 +14,12 @@ reversal), the phase structure and t_f stay hard: they are what the deployment h
 so an infeasible elastic solve says the hub cannot be kept spinning forward within the torque
 bound.  What still needs a nonzero slack is reported as violated, with the amount.  The elastic
 problem is built and solved by :mod:`workbench.ps.elastic`.
+
+Limits (issue 19): the elastic solve keeps the case's path constraints and torque-rate bound hard,
+so an infeasible power limit shows up as "omega >= omega_min misses by …".  :func:`limit_blame`
+solves the elastic problem again with those limits taken out (the path constraints dropped, the
+rate bound raised to M_max per millisecond, so that a cost naming ``torque_rate`` stays valid):
+if everything can then be met, the limits are to blame; otherwise they are not the (only) cause.
 """
 
 from __future__ import annotations
@@ -109,6 +115,40 @@ def _soft_constraints(params: WebParameters) -> tuple[list[SoftBound], list[Soft
     return [floor], finals
 
 
+#: The torque-rate bound of the relaxed problem, per unit of M_max [1/s]: M_max in a millisecond.
+FREE_RATE = 1e3
+
+
+def stated_limits(ocp: OCPSection) -> list[str]:
+    """The case's own limits by name: each ``[[ocp.path]]`` entry and ``torque_rate_bound``."""
+    names = [item.name or f"[ocp].path[{index}] {item.expr}" for index, item in enumerate(ocp.path)]
+    if ocp.torque_rate_bound is not None:
+        names.append(f"torque_rate_bound = {ocp.torque_rate_bound:g}")
+    return names
+
+
+def limit_blame(
+    params: WebParameters, ocp: OCPSection, report: ElasticReport | None = None
+) -> str | None:
+    """One diagnosis line on the case's limits, given the case's own elastic ``report`` (solved
+    here when None); None when it states no limits, or when its elastic solve needs no slack
+    (then nothing stated is violated and nothing is to blame)."""
+    limits = stated_limits(ocp)
+    if not limits:
+        return None
+    if not (report or elastic_solve(params, ocp)).violated:
+        return None
+    rate = None if ocp.torque_rate_bound is None else FREE_RATE * params.torque_bound
+    relaxed = elastic_solve(params, ocp.model_copy(update={"path": [], "torque_rate_bound": rate}))
+    listed = ", ".join(limits)
+    if relaxed.success and not relaxed.violated:
+        return f"without {listed} every stated constraint can be met: {listed} makes it infeasible"
+    return f"without {listed} still: {relaxed.message()}"
+
+
 def diagnose(params: WebParameters, ocp: OCPSection) -> list[str]:
-    """One line per finding: the momentum budget, then the elastic solve."""
-    return [momentum_budget(params).message(), elastic_solve(params, ocp).message()]
+    """One line per finding: the momentum budget, the elastic solve, and (for a case with
+    limits of its own, when the elastic solve needs slack) whether those limits are to blame."""
+    report = elastic_solve(params, ocp)
+    blame = limit_blame(params, ocp, report)
+    return [momentum_budget(params).message(), report.message(), *([blame] if blame else [])]

@@ -33,7 +33,6 @@ from workbench.ps.mesh_solve import SolveOptions, check_nlp_size
 from workbench.ps.solution import MeshIteration, Solution
 
 from .cases import CaseSection, _validated, model_section_from_table
-from .limit_diagnosis import limit_blame
 from .models import MODELS
 from .ocp import (
     COIL_OFF,
@@ -76,14 +75,9 @@ class WebOCPCase(OCPCase):
         progress: Callable[[MeshIteration], None] | None = None,
         previous: Solution | None = None,
     ) -> Solution:
-        """The robust pipeline: budget check, continuation, diagnosis (``.pipeline``); a
-        diagnosed case with limits of its own also says whether they are to blame
-        (:func:`.limit_diagnosis.limit_blame`)."""
-        solution = solve_web_case(self, options, progress, previous=previous)
-        if solution.diagnosis:
-            blame = limit_blame(self.parameters, self.ocp)
-            solution.diagnosis = solution.diagnosis + ([blame] if blame else [])
-        return solution
+        """The robust pipeline: budget check, continuation, diagnosis (``.pipeline``; for a case
+        with limits of its own, whether they are to blame: :func:`.diagnosis.limit_blame`)."""
+        return solve_web_case(self, options, progress, previous=previous)
 
     def summary(self, solution: Solution) -> dict[str, Any]:
         """Web figures for the JSON summary: switch time, torque peak, dense peak power Mω and
