@@ -1,8 +1,9 @@
-"""Pieces the job modules share: where a case's files live, scalar metrics, options checks."""
+"""Pieces the job modules share: where a case's files live, scalar metrics, options checks,
+nested progress."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -63,3 +64,29 @@ def _of_type(value: Any, wanted: type) -> bool:
     if wanted is float:
         return isinstance(value, int | float)
     return isinstance(value, wanted)
+
+
+Progress = Callable[[float, str], None]
+
+
+def nested(progress: Progress | None, start: float, end: float, step: str) -> Progress | None:
+    """``progress`` as a step of a job sees it: the step's fractions scaled into [start, end] of
+    the job's, its text prefixed with ``step`` (e.g. "design: solve · "); None stays None."""
+    if progress is None:
+        return None
+
+    def tell(fraction: float, text: str) -> None:
+        share = min(max(float(fraction), 0.0), 1.0)
+        progress(start + (end - start) * share, f"{step}{text}")
+
+    return tell
+
+
+def stages(progress: Progress | None, prefixes: Sequence[str]) -> list[Progress | None]:
+    """``progress`` split evenly over a job's steps, in order (:func:`nested`): step i's
+    fractions fill the i-th share, its text prefixed with ``prefixes[i]``."""
+    count = len(prefixes)
+    return [
+        nested(progress, index / count, (index + 1) / count, prefix)
+        for index, prefix in enumerate(prefixes)
+    ]

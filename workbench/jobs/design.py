@@ -25,8 +25,8 @@ from typing import Any
 from workbench.errors import InputError, input_error_from
 from workbench.store import RunRecord
 
-from .common import checked_options
-from .fit import load_reference
+from .common import checked_options, stages
+from .fit import load_reference, reference_steps
 
 OPTIONS = {
     "law": "mk-power",
@@ -98,24 +98,32 @@ def execute(
     design_options = _design_options(settings)
     requirements = case_requirements(case)
     timings: dict[str, float] = {}
+    solving, designing = reference_steps(progress, "design", reference, settings)
     if reference is None:
-        reference = load_reference(case, source, settings, timings, store_url)
+        reference = load_reference(case, source, settings, timings, store_url, solving)
+    steps = [
+        "",
+        *(["front · "] if settings["front"] else []),
+        *(["FE check · "] if settings["fe_case"] else []),
+    ]
+    told = dict(zip(steps, stages(designing, steps), strict=True))
     if settings["robust"] is not None:
-        robust = _robust(settings, reference, requirements, design_options, progress)
+        robust = _robust(settings, reference, requirements, design_options, told[""])
         result = robust.chosen.design
         objects: dict[str, Any] = {"robust": robust}
     else:
-        result = design_law(reference, settings["law"], requirements, design_options, progress)
+        result = design_law(reference, settings["law"], requirements, design_options, told[""])
         objects = {}
     objects.update(design=result, reference=reference)
     if settings["front"]:
         objects["front"] = trade_off_front(
-            settings["law"], reference, requirements, design_options, progress
+            settings["law"], reference, requirements, design_options, told["front · "]
         )
     if settings["fe_case"]:
         from workbench.spinweb.design.fe_correction import correct_on_fe
 
-        objects["fe"] = correct_on_fe(result, reference, settings["fe_case"], progress)
+        fe_case = settings["fe_case"]
+        objects["fe"] = correct_on_fe(result, reference, fe_case, told["FE check · "])
     record = design_record(result, reference, case, options, objects, timings)
     return record, objects
 

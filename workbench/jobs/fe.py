@@ -133,7 +133,11 @@ def execute(
             0.0,
             f"FE web: {model.n_nodes} nodes, {model.n_bars} bars, law {loaded.physics.law.name!r}",
         )
-    result = run_case(loaded, progress=show_progress)
+
+    def steps(done: int, total: int) -> None:
+        progress(done / total, f"fe: step {done} of {total}")
+
+    result = run_case(loaded, progress=show_progress, report=steps if progress else None)
     timings = {"fe": time.perf_counter() - start}
     summary = result.summary()
     frames, deployment = deployment_frames(model, result)

@@ -18,7 +18,7 @@ from typing import Any
 from workbench.errors import InputError, input_error_from
 from workbench.store import RunRecord
 
-from .common import checked_options
+from .common import checked_options, stages
 
 OPTIONS = {
     "law": "mk-power",
@@ -44,10 +44,15 @@ def _check_model(case: dict, law: str) -> None:
 
 
 def load_reference(
-    case: dict, source: str, settings: dict, timings: dict, store_url: str | None = None
+    case: dict,
+    source: str,
+    settings: dict,
+    timings: dict,
+    store_url: str | None = None,
+    progress=None,
 ):
     """The reference trajectory: the stored solve ``solve_run_id`` (in the store at
-    ``store_url``), else the case solved."""
+    ``store_url``), else the case solved (``progress`` told each mesh pass)."""
     from workbench.spinweb.design.pipeline import reference_from_case
     from workbench.spinweb.design.reference import from_record
 
@@ -60,7 +65,16 @@ def load_reference(
         finally:
             store.close()
     _check_model(case, settings["law"])
-    return reference_from_case(case, source, timings)
+    return reference_from_case(case, source, timings, progress)
+
+
+def reference_steps(progress, job: str, reference, settings: dict) -> tuple:
+    """(progress of the reference solve, progress of the rest) of a fit or design job: the
+    solve takes the first half when the job solves the case (no ``reference`` given, no
+    ``solve_run_id``), else the rest takes it all."""
+    if reference is None and not settings["solve_run_id"]:
+        return tuple(stages(progress, [f"{job}: solve · ", f"{job}: "]))
+    return None, stages(progress, [f"{job}: "])[0]
 
 
 def execute(
@@ -79,11 +93,12 @@ def execute(
     except ValidationError as error:
         raise input_error_from(error, "fit options.closed_loop") from None
     timings: dict[str, float] = {}
+    solving, fitting = reference_steps(progress, "fit", reference, settings)
     if reference is None:
-        reference = load_reference(case, source, settings, timings, store_url)
+        reference = load_reference(case, source, settings, timings, store_url, solving)
     requirements = requirements_until(case, reference.final_time)
     outcome = fit_law(
-        reference, settings["law"], settings["mode"], closed_loop, progress, timings, requirements
+        reference, settings["law"], settings["mode"], closed_loop, fitting, timings, requirements
     )
     record = fit_record(outcome, case, options, timings)
     return record, {"outcome": outcome}

@@ -23,7 +23,7 @@ from workbench.errors import InputError, input_error_from
 from workbench.limits import MAX_SAMPLES
 from workbench.store import RunRecord, to_record
 
-from .common import checked_options
+from .common import checked_options, stages
 
 OPTIONS = {
     "law": "mk-power",
@@ -58,9 +58,24 @@ def _from_fit_record(run_id: str, store_url: str | None, key: str):
     return family(key).build(theta, reference), reference
 
 
+def fits_a_law(case: dict, settings: dict) -> bool:
+    """Whether the job solves the case and fits the law (no parameters, no fit run given)."""
+    from workbench.spinweb.case import WEB_OCP_KINDS, case_kind
+
+    given = settings["fit_run_id"] or settings["parameters"] is not None
+    return not given and case_kind(case) in WEB_OCP_KINDS
+
+
 def _law_and_reference(
-    case: dict, source: str, settings: dict, timings: dict, store_url: str | None = None
+    case: dict,
+    source: str,
+    settings: dict,
+    timings: dict,
+    store_url: str | None = None,
+    steps: tuple = (None, None),
 ):
+    """The law and its reference (see the module doc); ``steps``: the progress of the case's
+    solve and of the fit, when :func:`fits_a_law`."""
     from workbench.spinweb.case import WEB_OCP_KINDS, case_kind
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.pipeline import fit_law, nominal_reference, reference_from_case
@@ -90,8 +105,9 @@ def _law_and_reference(
             raise InputError(f"parameters.{missing[0]}", f"law {key!r} needs {missing[0]}")
         law = chosen.law_for([given[n] for n in chosen.names], parameters)
         return law, nominal_reference(law, parameters, name)
-    reference = reference_from_case(case, source, timings)
-    outcome = fit_law(reference, key, settings["mode"], timings=timings)
+    solving, fitting = steps
+    reference = reference_from_case(case, source, timings, solving)
+    outcome = fit_law(reference, key, settings["mode"], progress=fitting, timings=timings)
     return outcome.law, reference
 
 
@@ -127,7 +143,11 @@ def execute(
     target = TARGET_PROBABILITY if settings["target"] is None else float(settings["target"])
     if not 0 < target <= 1:
         raise InputError("robust options.target", f"must be in (0, 1] (got {target:g})")
-    law, reference = _law_and_reference(case, source, settings, timings, store_url)
+    prefixes = ["robust: solve · ", "robust: fit · "] if fits_a_law(case, settings) else []
+    *steps, sampling = stages(progress, [*prefixes, "robust: "])
+    law, reference = _law_and_reference(
+        case, source, settings, timings, store_url, tuple(steps) or (None, None)
+    )
     requirements = requirements_until(case, reference.final_time)
     started = time.perf_counter()
     report = run_robustness(
@@ -135,7 +155,7 @@ def execute(
         reference.parameters,
         reference.final_time,
         robust_options,
-        progress,
+        sampling,
         settings["law"],
         requirements,
         target,

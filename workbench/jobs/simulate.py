@@ -50,6 +50,8 @@ def execute(
         progress(0.0, f"simulating with law {physics.law.name!r}")
     result = physics.run()
     timings = {"simulate": time.perf_counter() - start}
+    if progress is not None:
+        progress(1.0, f"simulated: {result.status}")
     record = to_record(result, "simulate", physics.name, case, options, timings=timings)
     return record, {"result": result, "case": physics}
 

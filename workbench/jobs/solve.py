@@ -65,11 +65,14 @@ def execute(
     verbose: bool = False,
     mesh_report=None,
 ) -> tuple[RunRecord, dict[str, Any]]:
-    """Solve with mesh refinement; ``mesh_report(MeshIteration)`` sees each mesh pass.
+    """Solve with mesh refinement; ``mesh_report(MeshIteration)`` sees each mesh pass, and so
+    does ``progress`` (:func:`~workbench.ps.refine.mesh_progress`).
 
     Metrics: objective, iterations, solve/setup seconds, max_defect, hamiltonian_variation and,
     for web cases, switch_time, torque_peak, omega_min; one trajectory per phase.
     """
+    from workbench.ps.refine import mesh_progress
+
     settings = checked_options(options, OPTIONS, "solve")
     check_solver(settings["solver"])
     start = time.perf_counter()
@@ -79,14 +82,17 @@ def execute(
         solver_options = replace(solver_options, mesh_from_previous=True)
     load_seconds = time.perf_counter() - start
 
+    tell = mesh_progress(progress, solver_options.max_mesh_iterations) if progress else None
+
     def report(item) -> None:
         if mesh_report is not None:
             mesh_report(item)
-        if progress is not None:
-            fraction = item.iteration / max(solver_options.max_mesh_iterations, 1)
-            progress(min(fraction, 1.0), f"mesh pass {item.iteration}: error {item.max_error:.1e}")
+        if tell is not None:
+            tell(item)
 
     solution = loaded.solve(solver_options, report, previous=previous)
+    if progress is not None:
+        progress(1.0, f"solved: {solution.status}")
     summary = solution.summary()
     if solution.phases:
         summary.update(loaded.summary(solution))

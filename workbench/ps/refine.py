@@ -314,6 +314,19 @@ def first_meshes(
     return meshes
 
 
+def mesh_progress(
+    progress: Callable[[float, str], None], passes: int
+) -> Callable[[MeshIteration], None]:
+    """A ``refine`` progress report that tells ``progress`` (fraction, text) each mesh pass as
+    a share of ``passes`` (the options' ``max_mesh_iterations``)."""
+
+    def report(item: MeshIteration) -> None:
+        fraction = min(item.iteration / max(passes, 1), 1.0)
+        progress(fraction, f"mesh pass {item.iteration}: error {item.max_error:.1e}")
+
+    return report
+
+
 def refine(
     problem: Problem,
     options: SolveOptions,

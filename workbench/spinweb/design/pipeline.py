@@ -42,10 +42,15 @@ def _tell(progress: Progress, fraction: float, text: str) -> None:
 
 
 def reference_from_case(
-    case: Mapping[str, Any], source: str = "case", timings: dict | None = None
+    case: Mapping[str, Any],
+    source: str = "case",
+    timings: dict | None = None,
+    progress: Progress = None,
 ) -> ReferenceTrajectory:
-    """Solve a web or spool OCP case, or simulate a spool physics case, as the reference."""
+    """Solve a web or spool OCP case (``progress`` told each mesh pass), or simulate a spool
+    physics case, as the reference."""
     from workbench.ps.mesh_solve import SolveOptions
+    from workbench.ps.refine import mesh_progress
     from workbench.spinweb.case import WEB_OCP_KINDS, case_kind, load_case
 
     started = time.perf_counter()
@@ -53,7 +58,8 @@ def reference_from_case(
     if case_kind(case) in WEB_OCP_KINDS:
         web_case = load_case(case, source)
         options = SolveOptions(**{**web_case.solver.options(), "verbose": False})
-        solution = web_case.solve(options)
+        passes = options.max_mesh_iterations
+        solution = web_case.solve(options, progress and mesh_progress(progress, passes))
         if not solution.success:
             raise InputError(
                 source, f"the OCP was not solved ({solution.status}: {solution.message})"

@@ -216,19 +216,25 @@ def run_robustness(
 
 
 def _map(chunks: Sequence[_Chunk], workers: int | None, progress) -> list[LaneSummary]:
+    """The chunks' lanes simulated, in order; ``progress`` told the simulations done / total."""
     workers = workers or min(2, os.cpu_count() or 1)
     results: list[LaneSummary] = []
+    total, count = sum(len(chunk.sample_ids) for chunk in chunks), 0
+
+    def done(chunk: _Chunk, result: LaneSummary) -> None:
+        nonlocal count
+        results.append(result)
+        count += len(chunk.sample_ids)
+        if progress:
+            progress(count / total, f"{count}/{total} simulations done")
+
     if workers == 1 or len(chunks) == 1:
-        for index, chunk in enumerate(chunks):
-            results.append(_run_chunk(chunk))
-            if progress:
-                progress((index + 1) / len(chunks), f"{index + 1}/{len(chunks)} batches")
+        for chunk in chunks:
+            done(chunk, _run_chunk(chunk))
         return results
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        for index, result in enumerate(pool.map(_run_chunk, chunks)):
-            results.append(result)
-            if progress:
-                progress((index + 1) / len(chunks), f"{index + 1}/{len(chunks)} batches")
+        for chunk, result in zip(chunks, pool.map(_run_chunk, chunks), strict=True):
+            done(chunk, result)
     return results
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -34,8 +35,14 @@ def summarise(result: FEResult) -> dict:
     }
 
 
-def run_case(case: FECase, t_end: float | None = None, progress: bool = False) -> FEResult:
-    """Simulate an FE case; the result's ``figures`` are :func:`summarise` (and law notes)."""
+def run_case(
+    case: FECase,
+    t_end: float | None = None,
+    progress: bool = False,
+    report: Callable[[int, int], None] | None = None,
+) -> FEResult:
+    """Simulate an FE case; the result's ``figures`` are :func:`summarise` (and law notes);
+    ``progress`` and ``report`` as for :func:`~workbench.spinweb.fe.simulate.simulate`."""
     model = case.model()
     dt = time_step(model)
     law = compile_law(case.physics.law, dt)
@@ -48,6 +55,7 @@ def run_case(case: FECase, t_end: float | None = None, progress: bool = False) -
         dt=dt,
         progress=progress,
         threads=case.fe.threads,
+        report=report,
     )
     result.figures = summarise(result)
     if law.note:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numba
@@ -84,9 +85,11 @@ def simulate(
     chunks: int = 50,
     progress: bool = False,
     threads: int = 1,
+    report: Callable[[int, int], None] | None = None,
 ) -> FEResult:
-    """Integrate the model to ``t_end``; the loop runs compiled in ``chunks`` pieces for progress,
-    its force pass on ``threads`` threads (:func:`loop_layout`).
+    """Integrate the model to ``t_end``; the loop runs compiled in ``chunks`` pieces for progress
+    (a terminal bar with ``progress``; ``report(steps done, steps)`` after each piece), its force
+    pass on ``threads`` threads (:func:`loop_layout`).
 
     Divergence: a NaN, or kinetic + strain energy above ``energy_growth_bound`` × (initial energy
     + a generous bound of the work the law can add).
@@ -121,6 +124,8 @@ def simulate(
             frames += fr
             done += taken
             bar.update(task, completed=done)
+            if report is not None:
+                report(done, n_steps)
             if status == STATUS_DIVERGED or last:
                 break
     wall = time.perf_counter() - start
