@@ -16,6 +16,7 @@ PAGES = (
     ("/run", "Run"),
     ("/runs", "Runs"),
     ("/trajectories", "Trajectories"),
+    ("/evidence", "Evidence"),
     ("/laws", "Laws"),
     ("/web", "Web"),
     ("/export", "Export"),

@@ -66,6 +66,9 @@ def _summary(records) -> list:
 def _solve_details(record) -> list:
     convergence = record.payload.get("convergence") or []
     parts = [html.H3(f"Solve {str(record.run_id)[:8]}: convergence and Hamiltonian")]
+    parts.append(
+        dcc.Link("Evidence (costates, switching, mesh)", href=f"/evidence?runs={record.run_id}")
+    )
     if convergence:
         parts.append(table(convergence))
     if any("hamiltonian" in frame for frame in record.trajectories.values()):

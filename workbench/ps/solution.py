@@ -97,7 +97,8 @@ class PhaseSolution:
         return {name: out[i] for i, name in enumerate(names)}
 
     def dataframe(self) -> pd.DataFrame:
-        """One row per node: time, states, controls, costates and Hamiltonian."""
+        """One row per node: time, states, controls, costates, the Hamiltonian and the size of
+        its terms (``hamiltonian_terms``), the switching functions."""
         frame = {"t": self.node_time}
         for i, name in enumerate(self.state_names):
             frame[name] = self.states[i]
@@ -107,10 +108,36 @@ class PhaseSolution:
             for i, name in enumerate(self.state_names):
                 frame[f"costate_{name}"] = self.costates[i]
             frame["hamiltonian"] = self.hamiltonian
+            frame["hamiltonian_terms"] = self.hamiltonian_terms
         if self.switching is not None:
             for i, name in enumerate(self.control_names):
                 frame[f"switching_{name}"] = self.switching[i]
         return pd.DataFrame(frame)
+
+
+def hamiltonian_spread(hamiltonian: np.ndarray, terms: np.ndarray) -> float:
+    """Spread of H over one phase's nodes relative to the largest of the terms it sums there
+    (finite nodes only; 0 when none is finite)."""
+    h, terms = np.asarray(hamiltonian, float), np.asarray(terms, float)
+    finite = np.isfinite(h) & np.isfinite(terms)
+    if not np.any(finite):
+        return 0.0
+    return float(np.ptp(h[finite]) / max(float(np.max(terms[finite])), 1e-300))
+
+
+def mesh_summary(phase: PhaseSolution) -> dict:
+    """A phase's mesh and control bounds for the summary: segment boundaries as times (from t0
+    to tf exactly), the LGL degree of each segment, [lower, upper] of each control."""
+    inner = [phase.t0 + (phase.tf - phase.t0) * f for f in phase.mesh.fractions[1:-1]]
+    bounds = phase.control_bounds if phase.control_bounds is not None else []
+    return {
+        "boundaries": [phase.t0, *inner, phase.tf],
+        "degrees": list(phase.mesh.degrees),
+        "control_bounds": {
+            name: [float(lower), float(upper)]
+            for name, (lower, upper) in zip(phase.control_names, bounds, strict=False)
+        },
+    }
 
 
 @dataclass
@@ -163,15 +190,12 @@ class Solution(StatusResult):
         """Largest spread of H = L + λᵀf along a phase, relative to the largest of the terms it
         sums there (0 for an exactly constant Hamiltonian).  Relative to the terms rather than
         to H itself, because H may be a small difference of large terms or cross zero."""
-        spreads = [0.0]
-        for phase in self.phases:
-            h, terms = phase.hamiltonian, phase.hamiltonian_terms
-            if h is not None and terms is not None:
-                finite = np.isfinite(h) & np.isfinite(terms)
-                if np.any(finite):
-                    scale = max(float(np.max(terms[finite])), 1e-300)
-                    spreads.append(float(np.ptp(h[finite]) / scale))
-        return max(spreads)
+        spreads = [
+            hamiltonian_spread(phase.hamiltonian, phase.hamiltonian_terms)
+            for phase in self.phases
+            if phase.hamiltonian is not None and phase.hamiltonian_terms is not None
+        ]
+        return max([0.0, *spreads])
 
     def to_dataframe(self) -> pd.DataFrame:
         """Every phase's node table (:meth:`PhaseSolution.dataframe`), a ``phase`` column first."""
@@ -197,6 +221,7 @@ class Solution(StatusResult):
                     "tf": p.tf,
                     "segments": p.mesh.segments,
                     "nodes": p.mesh.total_nodes,
+                    **mesh_summary(p),
                 }
                 for p in self.phases
             ],
