@@ -26,6 +26,8 @@ from .figures import COLORS, LAYOUT, axis_title, label_of, series_of
 ON_BOUND = 1e-5
 #: Shading of the nodes where a control sits on its lower / upper bound.
 BOUND_SHADE = {"lower": "rgba(31, 119, 180, 0.15)", "upper": "rgba(214, 39, 40, 0.15)"}
+#: The dashed line at a corner of the control on the Hamiltonian's plot.
+CORNER_LINE = {"color": "darkorange", "dash": "dash", "width": 1}
 #: The sign of ∂H/∂u that the minimum principle asks at each bound (H minimised pointwise).
 PRINCIPLE = {"lower": "∂H/∂u ≥ 0", "upper": "∂H/∂u ≤ 0"}
 
@@ -61,7 +63,7 @@ def _boundary_shapes(record) -> list[dict]:
     ]
 
 
-def _rows_layout(titles: Sequence[str], gap: float = 0.04) -> dict:
+def _rows_layout(titles: Sequence[str], gap: float = 0.06) -> dict:
     """Axes of ``titles`` stacked top to bottom on one shared time axis."""
     height = (1 - gap * (len(titles) - 1)) / len(titles)
     layout: dict = {}
@@ -114,7 +116,7 @@ def costate_figure(record) -> go.Figure | None:
     layout = {
         **_rows_layout([f"λ_{state}" for state in states]),
         "shapes": _boundary_shapes(record),
-        "height": max(320, 200 * len(states)),
+        "height": max(340, 240 * len(states)),
         "title": {"text": f"Costates of {label_of(record)} (dotted: phase boundary)"},
         **LAYOUT,
     }
@@ -139,7 +141,8 @@ def hamiltonian_variation(record) -> float | None:
 
 
 def hamiltonian_figure(record) -> go.Figure | None:
-    """H at the nodes of each phase, one colour per phase, the recomputed variation in the title."""
+    """H at the nodes of each phase, one colour per phase, the recomputed variation in the title,
+    the control's corners (where it reaches or leaves a bound) dashed orange."""
     frames = [(phase, frame) for phase, frame in phase_frames(record) if "hamiltonian" in frame]
     if not frames:
         return None
@@ -153,14 +156,18 @@ def hamiltonian_figure(record) -> go.Figure | None:
             line={"color": COLORS[number % len(COLORS)]},
             name=phase,
         )
+    if control_corners(record):  # a legend entry for the dashed corner lines
+        figure.add_scatter(
+            x=[None], y=[None], mode="lines", line=CORNER_LINE, name="control corner"
+        )
     variation = hamiltonian_variation(record)
     shown = "terms not stored" if variation is None else f"{variation:.3g}"
     figure.update_layout(
-        title=f"Hamiltonian H = L + λᵀf per phase (variation {shown})",
+        title=f"Hamiltonian H = L + λᵀf (variation {shown})",
         xaxis_title="t [s]",
         yaxis_title="H [cost per second, case units]",
-        shapes=_boundary_shapes(record),
-        height=340,
+        shapes=_boundary_shapes(record) + _corner_shapes(record),
+        height=380,
         **LAYOUT,
     )
     return figure
@@ -230,6 +237,27 @@ def bound_arcs(record) -> list[dict]:
                     )
                 start = end
     return arcs
+
+
+def control_corners(record) -> list[float]:
+    """Times where a control reaches or leaves a bound inside its phase (the bound arcs' ends
+    that are no phase end): the corners of the control."""
+    ends = {
+        phase: (frame["t"].iloc[0], frame["t"].iloc[-1]) for phase, frame in phase_frames(record)
+    }
+    corners = []
+    for arc in bound_arcs(record):
+        t0, tf = ends[arc["phase"]]
+        corners += [t for t in (arc["t_start [s]"], arc["t_end [s]"]) if t0 < t < tf]
+    return sorted(corners)
+
+
+def _corner_shapes(record) -> list[dict]:
+    return [
+        {"type": "line", "xref": "x", "yref": "paper", "x0": t, "x1": t, "y0": 0, "y1": 1}
+        | {"line": CORNER_LINE}
+        for t in control_corners(record)
+    ]
 
 
 def switching_controls(record) -> list[str]:
@@ -305,7 +333,7 @@ def switching_figure(record) -> go.Figure | None:
     layout = {
         **_rows_layout(titles),
         "shapes": shapes,
-        "height": max(420, 220 * len(titles)),
+        "height": max(480, 260 * len(titles)),
         "title": {
             "text": "Switching function and control (shaded: blue on the lower bound, "
             "red on the upper)"

@@ -33,7 +33,7 @@ def test_the_variation_shown_is_the_stored_metric(solves, name):
     shown = evidence.hamiltonian_variation(record)
     assert shown == pytest.approx(record.metrics["hamiltonian_variation"], abs=1e-12, rel=1e-12)
     title = evidence.hamiltonian_figure(record).layout.title.text
-    assert f"(variation {record.metrics['hamiltonian_variation']:.3g})" in title
+    assert title.endswith(f"(variation {record.metrics['hamiltonian_variation']:.3g})")
 
 
 def test_a_run_without_stored_terms_has_no_recomputed_variation(solves):
@@ -57,6 +57,22 @@ def test_the_bang_bang_arcs_obey_the_minimum_principle(solves):
     assert arcs[1]["t_start [s]"] - arcs[0]["t_end [s]"] < 0.01
     # every node but the one at the switch (u = 0) sits on a bound
     assert sum(a["nodes"] for a in arcs) == len(frame) - 1
+
+
+def test_the_hamiltonian_spikes_at_the_corner_of_the_control(solves):
+    """The corners are the bound arcs' inner ends; H strays furthest from its median there (the
+    discretisation's spike that the page explains), and the figure marks them."""
+    record = solves["min_time_double_integrator"]
+    arcs = evidence.bound_arcs(record)
+    corners = evidence.control_corners(record)
+    assert corners == [arcs[0]["t_end [s]"], arcs[1]["t_start [s]"]]
+    frame = record.trajectories["move"]
+    stray = np.abs(frame["hamiltonian"] - frame["hamiltonian"].median())
+    assert corners[0] <= frame["t"].iloc[int(np.argmax(stray))] <= corners[1]
+    figure = evidence.hamiltonian_figure(record)
+    dashed = [s.x0 for s in figure.layout.shapes if s.line.color == evidence.CORNER_LINE["color"]]
+    assert dashed == corners
+    assert [t.name for t in figure.data] == ["move", "control corner"]
 
 
 def test_a_switching_function_of_the_wrong_sign_is_counted(solves):
