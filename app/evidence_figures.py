@@ -123,21 +123,29 @@ def costate_figure(record) -> go.Figure | None:
     return go.Figure({"data": traces, "layout": layout})
 
 
-def phase_spreads(record) -> dict[str, float]:
-    """Per phase, the spread of H relative to its terms, from the stored columns (phases that
-    store both ``hamiltonian`` and ``hamiltonian_terms``)."""
-    return {
-        phase: hamiltonian_spread(frame["hamiltonian"], frame["hamiltonian_terms"])
-        for phase, frame in phase_frames(record)
-        if "hamiltonian" in frame and "hamiltonian_terms" in frame
-    }
+def hamiltonian_rows(record) -> list[dict]:
+    """Per phase: the spread of H, the largest term it sums and their ratio (the variation),
+    from the stored columns, so that the page's number can be checked by hand."""
+    rows = []
+    for phase, frame in phase_frames(record):
+        if "hamiltonian" in frame and "hamiltonian_terms" in frame:
+            h, terms = frame["hamiltonian"], frame["hamiltonian_terms"]
+            rows.append(
+                {
+                    "phase": phase,
+                    "max H − min H": float(h.max() - h.min()),
+                    "largest term |L| + Σ|λᵢfᵢ|": float(terms.max()),
+                    "variation": hamiltonian_spread(h, terms),
+                }
+            )
+    return rows
 
 
 def hamiltonian_variation(record) -> float | None:
     """The largest per-phase spread (what the solve stores as the metric
     ``hamiltonian_variation``), None when the terms H sums were not stored."""
-    spreads = phase_spreads(record)
-    return max([0.0, *spreads.values()]) if spreads else None
+    rows = hamiltonian_rows(record)
+    return max([0.0, *(row["variation"] for row in rows)]) if rows else None
 
 
 def hamiltonian_figure(record) -> go.Figure | None:

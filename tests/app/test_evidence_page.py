@@ -1,6 +1,7 @@
 """The evidence page's figures and tables (app.evidence_figures) on real solves read back from a
 store: the rest-to-rest minimum-time double integrator (bang-bang, u = +1 then −1, T = 2), Hager's
-problem (the seeded solve: no control bounds) and the two-phase moon lander (coast, then burn)."""
+problem (the seeded solve: no control bounds), the two-phase moon lander (coast, then burn) and
+web case 1 (the torque starts on its lower bound M = 0)."""
 
 from __future__ import annotations
 
@@ -8,20 +9,27 @@ import dataclasses
 
 import numpy as np
 import pytest
-from dashboard_seed import BENCHMARKS
+from dashboard_seed import BENCHMARKS, CASES
 
 from app import evidence_figures as evidence
 from workbench.jobs import run_job
 from workbench.store import open_store
 
-SOLVES = ("min_time_double_integrator", "hager", "moon_lander_two_phase")
+#: The solved case files by name (web case 1 solves in about 10 s).
+FILES = {
+    "min_time_double_integrator": BENCHMARKS / "min_time_double_integrator.toml",
+    "hager": BENCHMARKS / "hager.toml",
+    "moon_lander_two_phase": BENCHMARKS / "moon_lander_two_phase.toml",
+    "web-case1": CASES / "web-case1.toml",
+}
+SOLVES = tuple(FILES)
 
 
 @pytest.fixture(scope="module")
 def solves(tmp_path_factory):
-    """{benchmark: its solve record as stored and loaded back}."""
+    """{name: its solve record as stored and loaded back}."""
     store = open_store(f"sqlite:///{tmp_path_factory.mktemp('evidence') / 'runs.db'}")
-    ids = {name: store.save(run_job("solve", BENCHMARKS / f"{name}.toml", {})) for name in SOLVES}
+    ids = {name: store.save(run_job("solve", path, {})) for name, path in FILES.items()}
     records = {name: store.load(run_id) for name, run_id in ids.items()}
     store.close()
     return records
@@ -34,6 +42,11 @@ def test_the_variation_shown_is_the_stored_metric(solves, name):
     assert shown == pytest.approx(record.metrics["hamiltonian_variation"], abs=1e-12, rel=1e-12)
     title = evidence.hamiltonian_figure(record).layout.title.text
     assert title.endswith(f"(variation {record.metrics['hamiltonian_variation']:.3g})")
+    rows = evidence.hamiltonian_rows(record)
+    assert sorted(row["phase"] for row in rows) == sorted(record.trajectories)
+    for row in rows:
+        ratio = row["max H − min H"] / row["largest term |L| + Σ|λᵢfᵢ|"]
+        assert row["variation"] == pytest.approx(ratio, rel=1e-12)
 
 
 def test_a_run_without_stored_terms_has_no_recomputed_variation(solves):
@@ -73,6 +86,23 @@ def test_the_hamiltonian_spikes_at_the_corner_of_the_control(solves):
     dashed = [s.x0 for s in figure.layout.shapes if s.line.color == evidence.CORNER_LINE["color"]]
     assert dashed == corners
     assert [t.name for t in figure.data] == ["move", "control corner"]
+
+
+def test_case1_torque_leaves_its_lower_bound_as_the_minimum_principle_asks(solves):
+    """Web case 1 (0 ≤ M ≤ 50 kN m): M = 0 from t = 0 in the coil-off phase with ∂H/∂M ≥ 0 at
+    every node of the arc, then M > 0; its end is the control's corner."""
+    record = solves["web-case1"]
+    assert evidence.control_bounds(record)["coil-off"] == {"torque": (0.0, 50000.0)}
+    arcs = evidence.bound_arcs(record)
+    first = arcs[0]
+    assert (first["phase"], first["control"], first["bound"]) == ("coil-off", "torque", "lower")
+    assert first["t_start [s]"] == 0.0 and first["nodes"] > 10
+    assert all(arc["fraction obeying"] == 1.0 for arc in arcs)
+    frame = record.trajectories["coil-off"]
+    on_arc = frame["t"] <= first["t_end [s]"]
+    assert (frame["torque"][on_arc] <= 50000.0 * evidence.ON_BOUND).all()
+    assert (frame["switching_torque"][on_arc] >= 0).all()
+    assert first["t_end [s]"] in evidence.control_corners(record)
 
 
 def test_a_switching_function_of_the_wrong_sign_is_counted(solves):
