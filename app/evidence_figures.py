@@ -11,7 +11,6 @@ mesh passes in "mesh_history", per phase the segment "boundaries", "degrees" and
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -19,7 +18,7 @@ import plotly.graph_objects as go
 
 from workbench.ps.solution import hamiltonian_spread
 
-from .figures import COLORS, LAYOUT, axis_title, label_of, series_of
+from .figures import COLORS, LAYOUT, axis_title, label_of, series_of, stacked_axes
 
 #: A control within this fraction of its bound range (or of the bound's size where the other
 #: bound is infinite) sits on the bound.
@@ -63,27 +62,6 @@ def _boundary_shapes(record) -> list[dict]:
     ]
 
 
-def _rows_layout(titles: Sequence[str], gap: float = 0.06) -> dict:
-    """Axes of ``titles`` stacked top to bottom on one shared time axis."""
-    height = (1 - gap * (len(titles) - 1)) / len(titles)
-    layout: dict = {}
-    for number, title in enumerate(titles, start=1):
-        top = 1 - (number - 1) * (height + gap)
-        suffix = "" if number == 1 else str(number)
-        layout[f"yaxis{suffix}"] = {
-            "domain": [max(top - height, 0.0), top],
-            "title": title,
-            "anchor": f"x{suffix}",
-        }
-        layout[f"xaxis{suffix}"] = {
-            "anchor": f"y{suffix}",
-            "showticklabels": number == len(titles),
-            **({"matches": "x"} if number > 1 else {}),
-        }
-    layout[f"xaxis{'' if len(titles) == 1 else len(titles)}"]["title"] = "t [s]"
-    return layout
-
-
 def _axis(row: int) -> dict:
     suffix = "" if row == 1 else str(row)
     return {"xaxis": f"x{suffix}", "yaxis": f"y{suffix}"}
@@ -114,7 +92,7 @@ def costate_figure(record) -> go.Figure | None:
                 }
             )
     layout = {
-        **_rows_layout([f"λ_{state}" for state in states]),
+        **stacked_axes([f"λ_{state}" for state in states], gap=0.06),
         "shapes": _boundary_shapes(record),
         "height": max(340, 240 * len(states)),
         "title": {"text": f"Costates of {label_of(record)} (dotted: phase boundary)"},
@@ -339,7 +317,7 @@ def switching_figure(record) -> go.Figure | None:
             }
         )
     layout = {
-        **_rows_layout(titles),
+        **stacked_axes(titles, gap=0.06),
         "shapes": shapes,
         "height": max(480, 260 * len(titles)),
         "title": {
@@ -377,7 +355,7 @@ def convergence_figure(record) -> go.Figure | None:
         }
         for row, (key, name) in enumerate(rows, start=1)
     ]
-    layout = _rows_layout(["objective J [case units]", "max_error [relative]"])
+    layout = stacked_axes(["objective J [case units]", "max_error [relative]"], gap=0.06)
     layout["yaxis2"]["type"] = "log"
     for axis in ("xaxis", "xaxis2"):
         layout[axis]["type"] = "log"

@@ -157,22 +157,22 @@ def overlay_histories(records: Sequence) -> list[dict]:
     return histories
 
 
-def _stacked_axes(rows: Sequence[str], gap: float = 0.03) -> dict:
-    """Layout axes of ``rows`` stacked top to bottom on one shared time axis."""
-    height = (1 - gap * (len(rows) - 1)) / len(rows)
+def stacked_axes(titles: Sequence[str], gap: float = 0.03) -> dict:
+    """Layout axes titled ``titles`` stacked top to bottom on one shared time axis."""
+    height = (1 - gap * (len(titles) - 1)) / len(titles)
     layout = {}
-    for number, quantity in enumerate(rows, start=1):
+    for number, title in enumerate(titles, start=1):
         top = 1 - (number - 1) * (height + gap)
         suffix = "" if number == 1 else str(number)
         layout[f"yaxis{suffix}"] = {
-            "domain": [top - height, top],
-            "title": axis_title(quantity),
+            "domain": [max(top - height, 0.0), top],  # rounding may dip below 0
+            "title": title,
             "anchor": f"x{suffix}",
         }
-        layout[f"xaxis{suffix}"] = {"anchor": f"y{suffix}", "showticklabels": number == len(rows)}
+        layout[f"xaxis{suffix}"] = {"anchor": f"y{suffix}", "showticklabels": number == len(titles)}
         if number > 1:
             layout[f"xaxis{suffix}"]["matches"] = "x"
-    layout[f"xaxis{'' if len(rows) == 1 else len(rows)}"]["title"] = "t [s]"
+    layout[f"xaxis{'' if len(titles) == 1 else len(titles)}"]["title"] = "t [s]"
     return layout
 
 
@@ -258,7 +258,7 @@ def overlay_figure(
                 }
             )
     layout = {
-        **_stacked_axes(rows),
+        **stacked_axes([axis_title(quantity) for quantity in rows]),
         "shapes": shapes,
         "annotations": notes,
         "height": max(320, 210 * len(rows)),
