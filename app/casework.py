@@ -15,17 +15,20 @@ import base64
 import binascii
 import copy
 import re
+import typing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import tomli_w
 
 from workbench.errors import InputError
 from workbench.numbers import case_json
 from workbench.spinweb import case as front_door
 from workbench.spinweb.cases import parse_value
-from workbench.spinweb.ocp import OCPSection
-from workbench.spinweb.parameters import WebParameters
 from workbench.tomlfile import parse_toml, read_toml
+
+from .case_schema import SECTIONS, FieldDoc, doc_of
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE_FOLDERS = (ROOT / "problems" / "cases", ROOT / "problems" / "benchmarks")
@@ -33,9 +36,9 @@ CASE_FOLDERS = (ROOT / "problems" / "cases", ROOT / "problems" / "benchmarks")
 MAX_UPLOAD_BYTES = 64 * 1024
 SOURCE = "case"
 
-#: Schema fields offered in the form even when the file leaves them at their default
-#: (bounds and cost weights of the web problem).
-SCHEMA_EXTRAS = {"parameters": WebParameters, "ocp": OCPSection}
+#: Sections whose numeric schema fields are offered in the form even when the file leaves them
+#: at their default (bounds and cost weights of the web problems).
+SCHEMA_EXTRAS = ("parameters", "ocp")
 
 #: Kind of case -> the run kinds that fit it (first one is the default).
 RUN_KINDS_FOR = {
@@ -108,12 +111,14 @@ def parse_upload(contents: str, filename: str) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class Field:
-    """One editable scalar of a case: its path in the TOML data and its current text."""
+    """One editable scalar of a case: its path in the TOML data, its current text and what the
+    schema says of it (unit, help, closed set of choices)."""
 
     path: str  # "parameters/web_mass/value", "phase/0/states/x/initial"
     label: str
     text: str
     is_text: bool  # the value is a string (expressions, names): kept as typed
+    doc: FieldDoc
     placeholder: str = ""
 
     @property
@@ -121,7 +126,7 @@ class Field:
         return self.path.split("/")[0]
 
 
-def _as_text(value: Any) -> str:
+def as_text(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     return str(value)
@@ -146,23 +151,52 @@ def _label(path: list[str]) -> str:
     return ".".join(parts[1:]) or parts[0]
 
 
+def leaves(data: dict[str, Any]) -> dict[str, Any]:
+    """Every value of a case by its path ("parameters/omega_min": an inline table's ``value``
+    under the entry's own path), ``source``/``note`` annotations left out."""
+    values = {}
+    for path, value in _walk(data, []):
+        if path[-1] in {"source", "note"}:
+            continue
+        parts = path[:-1] if path[-1] == "value" and len(path) > 2 else path
+        values["/".join(parts)] = value
+    return values
+
+
+def _numeric(annotation: Any) -> bool:
+    """A number field (``float``, ``int``, optionally None), not a bool or a table."""
+    kinds = set(typing.get_args(annotation)) - {type(None)} or {annotation}
+    return bool(kinds) and kinds <= {float, int}
+
+
 def editable_fields(data: dict[str, Any]) -> list[Field]:
-    """Every scalar of the case (``source``/``note`` annotations excepted), plus schema extras."""
+    """Every scalar of the case (``source``/``note`` annotations excepted), plus the numeric
+    schema fields of :data:`SCHEMA_EXTRAS` the file leaves at their default."""
+    kind = case_kind(data)
     fields = []
     for path, value in _walk(data, []):
         if len(path) < 2 or path[-1] in {"source", "note"} or isinstance(value, list | dict):
             continue
-        fields.append(Field("/".join(path), _label(path), _as_text(value), isinstance(value, str)))
+        text, is_text = as_text(value), isinstance(value, str)
+        path_text = "/".join(path)
+        fields.append(Field(path_text, _label(path), text, is_text, doc_of(kind, path_text)))
     present = {tuple(field.path.split("/")[:2]) for field in fields}
-    if case_kind(data) in front_door.WEB_OCP_KINDS:
-        for section, schema in SCHEMA_EXTRAS.items():
-            for name, info in schema.model_fields.items():
-                annotation = str(info.annotation)
-                numeric = "float" in annotation or "int" in annotation
-                if section in data and (section, name) not in present and numeric:
-                    default = "" if info.default is None else _as_text(info.default)
-                    fields.append(Field(f"{section}/{name}", name, "", False, default))
+    for section in SCHEMA_EXTRAS:
+        schema = SECTIONS.get(kind, {}).get(section)
+        if section not in data or not isinstance(schema, type):
+            continue
+        for name, info in schema.model_fields.items():
+            if (section, name) not in present and _numeric(info.annotation):
+                default = "" if info.default is None else as_text(info.default)
+                path_text = f"{section}/{name}"
+                fields.append(Field(path_text, name, "", False, doc_of(kind, path_text), default))
     return fields
+
+
+def case_toml(data: dict[str, Any]) -> str:
+    """The case as a TOML file (what "Download TOML" writes; :func:`read_toml` reads it back
+    to the same data)."""
+    return tomli_w.dumps(data)
 
 
 def _split(path: str) -> list[str | int]:

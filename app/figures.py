@@ -16,6 +16,9 @@ import plotly.graph_objects as go
 import plotly.io as pio
 from plotly.colors import qualitative
 
+from .labels import distinct
+from .labels import run_label as label_of
+from .labels import run_title as title_of  # noqa: F401 (also app.law_views)
 from .requirement_lines import requirement_traces
 
 #: Quantity -> (column names it may have, axis title with unit).
@@ -95,23 +98,6 @@ def short_id(record) -> str:
     return str(record.run_id)[:8]
 
 
-def title_of(record) -> str:
-    """What a run is: its law for a fit or design ("mk-power, designed for effort",
-    "mk-power, closed-loop fit"), else its case and kind ("yoyo simulate")."""
-    payload = record.payload or {}
-    law = payload.get("law")
-    if record.kind == "design" and law:
-        return f"{law}, designed for {payload.get('objective', '?')}"
-    if record.kind == "fit" and law:
-        return f"{law}, {payload.get('mode', '?')} fit"
-    return f"{record.case_name} {record.kind}"
-
-
-def label_of(record) -> str:
-    """The run's title with its short id as a suffix (legends, headings, messages)."""
-    return f"{title_of(record)} · {short_id(record)}"
-
-
 #: The histories of fits and designs that are the OCP's optimal solution (drawn once per
 #: distinct solution, black dashed, whatever the number of laws fitted or designed to it).
 OPTIMAL = "optimal"
@@ -128,6 +114,7 @@ def overlay_histories(records: Sequence) -> list[dict]:
     run's colour (solid, dash, ... per history), each distinct optimal solution once."""
     dashes = ("solid", "dash", "dot", "dashdot")
     histories, seen = [], set()
+    labels = distinct([label_of(record) for record in records])
     for index, record in enumerate(records):
         color = COLORS[index % len(COLORS)]
         own = [(name, frame) for name, frame in series_of(record) if name != OPTIMAL]
@@ -135,7 +122,7 @@ def overlay_histories(records: Sequence) -> list[dict]:
             line = {"color": color, "dash": dashes[number % len(dashes)]}
             histories.append(
                 {
-                    "name": f"{title_of(record)} · {name} · {short_id(record)}",
+                    "name": f"{labels[index]} · {name}",
                     "frame": frame,
                     "line": line,
                     "group": f"{record.run_id}-{name}",

@@ -8,7 +8,9 @@ from typing import Any
 import dash
 from dash import dcc, html
 
+from .labels import distinct, labelled_rows
 from .records import recent_runs
+from .store_access import get_store
 
 #: (path, title) of the pages in the order of the top bar.
 PAGES = (
@@ -54,13 +56,12 @@ def table(rows: Sequence[Mapping[str, Any]], table_id: str | None = None) -> htm
 
 
 def run_options(frame_rows) -> list[dict[str, str]]:
-    """Dropdown options "case · kind · status · id" from a store.query DataFrame."""
+    """Dropdown options "label · status" (:mod:`app.labels`; repeats numbered) from a
+    store.query DataFrame, the run id as the option's tooltip."""
+    rows = labelled_rows(frame_rows, get_store())
     return [
-        {
-            "label": f"{row.case_name} · {row.kind} · {row.status} · {row.run_id[:8]}",
-            "value": row.run_id,
-        }
-        for row in frame_rows.itertuples()
+        {"label": f"{label} · {row.status}", "value": row.run_id, "title": f"run {row.run_id}"}
+        for label, row in zip(distinct(list(rows["label"])), rows.itertuples(), strict=True)
     ]
 
 

@@ -1,16 +1,20 @@
 """The runs table's data: blocks of rows from ``store.query`` / ``store.count`` (the database
-pages, sorts and filters; the dashboard never loads the whole table)."""
+pages, sorts and filters; the dashboard never loads the whole table), each row with its label,
+law and verdict (:func:`app.labels.labelled_rows`: the JSON fields of the block's runs only)."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import pandas as pd
 
+from .labels import labelled_rows
 from .store_access import get_store
+from .verdicts import NOT_JUDGED
 
 PAGE_SIZE = 25
-FIXED = ("run_id", "created", "kind", "status", "case_name", "message")
+FIXED = ("label", "law", "verdict", "kind", "status", "run_id", "case_name", "created", "message")
 METRICS = (
     "objective",
     "omega_min",
@@ -33,6 +37,35 @@ def _cell(value):
     return value
 
 
+def _tightest(entry: Mapping) -> float:
+    """A requirement's margin as a share of its limit (the margin itself at a zero limit)."""
+    margin, limit = entry.get("margin"), entry.get("limit")
+    if not isinstance(margin, int | float) or not math.isfinite(margin):
+        return math.inf
+    return margin / abs(limit) if isinstance(limit, int | float) and limit else margin
+
+
+def verdict_text(verdict: str | None, verdicts: Mapping | None, status: str) -> str:
+    """The badge word and the smallest margin: "pass · omega_min +0.0123 rad/s" ("not judged"
+    without verdicts; the margin relative to each limit picks the tightest measured
+    requirement; a unit "1" is left out)."""
+    if not isinstance(verdicts, Mapping):
+        return NOT_JUDGED
+    word = verdict or status
+    judged = {
+        name: entry
+        for name, entry in verdicts.items()
+        if isinstance(entry, Mapping) and entry.get("measured") is not False
+    }
+    if not judged or min(map(_tightest, judged.values())) == math.inf:
+        return word
+    name = min(judged, key=lambda key: _tightest(judged[key]))
+    entry = judged[name]
+    unit = str(entry.get("unit") or "")
+    unit = "" if unit in ("1", "-") else f" {unit}"
+    return f"{word} · {name} {entry['margin']:+.3g}{unit}"
+
+
 def runs_block(request: dict, store=None) -> dict:
     """The rows ``startRow``..``endRow`` of an AG Grid request, sorted and filtered by the store."""
     store = store or get_store()
@@ -47,6 +80,10 @@ def runs_block(request: dict, store=None) -> dict:
     frame = store.query(
         **filters, limit=size, offset=start, order_by=order, descending=sort["sort"] == "desc"
     )
+    frame = labelled_rows(frame, store)
+    frame["verdict"] = [
+        verdict_text(row.verdict, row.verdicts, row.status) for row in frame.itertuples()
+    ]
     columns = [name for name in (*FIXED, *METRICS) if name in frame.columns]
     rows = [{key: _cell(row[key]) for key in columns} for row in frame.to_dict("records")]
     return {"rowData": rows, "rowCount": store.count(**filters)}

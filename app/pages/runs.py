@@ -1,6 +1,7 @@
 """Runs: the stored runs in an AG Grid whose rows come one block at a time from ``store.query``
 and ``store.count`` (paging, sorting and filtering happen in the database, never a full table
-dump); tick runs to compare them, read their laws or export them."""
+dump), each named by its label with its law and verdict, the run id a detail column; tick runs
+to compare them, read their laws or export them."""
 
 from __future__ import annotations
 
@@ -13,7 +14,18 @@ from dash import Input, Output, callback, dcc, html, no_update
 from ..run_table import FILTERABLE, FIXED, METRICS, PAGE_SIZE, SORTABLE, runs_block
 
 NUMBER = {"function": "params.value == null ? '' : d3.format('.6~g')(params.value)"}
-WIDTHS = {"run_id": 150, "created": 175, "kind": 115, "status": 135, "case_name": 150}
+WIDTHS = {
+    "label": 380,
+    "law": 120,
+    "verdict": 230,
+    "run_id": 150,
+    "created": 175,
+    "kind": 115,
+    "status": 135,
+    "case_name": 150,
+}
+#: Columns whose whole text shows as a tooltip (cells cut long text short).
+TOOLTIPS = ("label", "verdict", "message")
 
 
 def _column(name: str) -> dict:
@@ -25,7 +37,9 @@ def _column(name: str) -> dict:
     if name in METRICS:
         column["valueFormatter"] = NUMBER
     if name == "message":
-        column.update(width=260, tooltipField="message")
+        column["width"] = 260
+    if name in TOOLTIPS:
+        column["tooltipField"] = name
     return column
 
 
@@ -56,7 +70,7 @@ def layout(**_query) -> html.Div:
             ),
             html.Div(
                 [
-                    dcc.Link("Compare selected runs", id="runs-compare", href="/trajectories"),
+                    dcc.Link("Compare selected runs", id="runs-compare", href="/compare"),
                     dcc.Link("Laws of the selected runs", id="runs-laws", href="/laws"),
                     dcc.Link("Export the selected runs", id="runs-export", href="/export"),
                 ],
@@ -90,4 +104,4 @@ def serve_rows(request):
 def selection_links(selected):
     ids = [row["run_id"] for row in selected or [] if row]
     query = "?" + urlencode({"runs": ",".join(ids)}) if ids else ""
-    return f"/trajectories{query}", f"/laws{query}", f"/export{query}"
+    return f"/compare{query}", f"/laws{query}", f"/export{query}"

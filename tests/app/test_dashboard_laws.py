@@ -63,7 +63,7 @@ def test_design_run_shows_its_badge_verdicts_law_name_optimum_and_limits(browser
     fit_badge = browser.find_element(".fit-panel .badge").text
     assert fit_badge == (fit.payload.get("verdict") if "verdicts" in fit.payload else NOT_JUDGED)
     heading = browser.find_element(".design-panel h3").text
-    assert heading.startswith("mk-modified, designed for effort")
+    assert heading.startswith("web-case1 · mk-modified design")
     cells = table_cells(browser, f"verdicts-{ids['design']}")
     verdicts = design.payload["verdicts"]
     assert [row[0] for row in cells] == list(verdicts)
@@ -75,12 +75,11 @@ def test_design_run_shows_its_badge_verdicts_law_name_optimum_and_limits(browser
         assert row[COLUMNS.index("unit")] == entry["unit"]
         assert row[COLUMNS.index("pass")] == ("✔ pass" if entry["pass"] else "✘ fail")
     laws = table_cells(browser, "laws-table")
-    assert [row[0] for row in laws] == ["spool, curve fit", "mk-modified, designed for effort"]
+    assert [row[0] for row in laws] == ["spool fit", "mk-modified design"]
     traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=PATIENCE)
     names = [trace["name"] for trace in traces]
-    assert any(name.startswith("mk-modified, designed for effort · closed_loop") for name in names)
-    assert any(name.startswith("spool, curve fit · closed_loop") for name in names)
-    assert not any(name.startswith(("web-case1 design", "spool-demo fit")) for name in names)
+    assert "web-case1 · mk-modified design · closed_loop" in names
+    assert "spool-demo · spool fit · closed_loop" in names
     # one optimum per reference (the spool run, web case 1's), never one per law
     references = [r for r in (fit, design) if "optimal" in r.trajectories]
     assert len(optimum_traces(traces)) == len(references)
@@ -113,8 +112,8 @@ def test_optimum_is_drawn_once_for_every_law_fitted_to_it(seeded):
     assert all(t.line.dash == OPTIMAL_LINE["dash"] for t in optimum)
     closed = [t.name for t in figure.data if "closed_loop" in t.name and t.showlegend]
     assert closed == [
-        f"mk-modified, designed for effort · closed_loop · {ids['design'][:8]}",
-        "mk-power, designed for effort · closed_loop · ffffffff",
+        "web-case1 · mk-modified design · closed_loop",
+        "web-case1 · mk-power design · closed_loop",
     ]
     # one set of limits for both: drawn once, without a case suffix
     assert [t.name for t in figure.data if t.name.startswith("ω_min")] == ["ω_min (required)"]
@@ -148,13 +147,13 @@ def test_a_design_front_is_drawn_from_its_payload_rows(seeded):
     ]
     front = front_frame([design])
     assert list(front["level"]) == levels
-    assert set(front["law"]) == {f"mk-modified, designed for effort · {ids['design'][:8]}"}
+    assert set(front["law"]) == {"web-case1 · mk-modified design"}
     (graph,) = [
         c for c in components(laws_comparison([design])) if getattr(c, "id", "") == "laws-front"
     ]
     (trace,) = graph.figure.data
     assert list(trace.x) == levels and list(trace.y) == [1.0 + level for level in levels]
-    assert trace.name.startswith("mk-modified, designed for effort")
+    assert trace.name.startswith("web-case1 · mk-modified design")
 
 
 def test_verdict_rows_are_empty_for_a_run_stored_before_verdicts(seeded):
@@ -188,7 +187,7 @@ def test_design_to_this_case_runs_a_design_and_opens_it(browser, seeded):
     assert record.options["solve_run_id"] == ids["demo-solve"]  # the stored solve, no re-solve
     browser.wait_for_element("#laws-figure g.trace", timeout=PATIENCE)
     heading = browser.find_element(".design-panel h3").text
-    assert heading.startswith(f"mk-modified, designed for effort · {run_id[:8]}")
+    assert heading.startswith(f"{DESIGN_DEMO} · mk-modified design")
     assert browser.find_element(".design-panel .badge").text == record.status
     traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=PATIENCE)
     assert len(optimum_traces(traces)) == 1

@@ -203,8 +203,7 @@ def test_two_runs_compare(browser, seeded):
     browser.wait_for_element("#trajectory-table tbody tr:nth-child(2)", timeout=PATIENCE)
     traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=PATIENCE)
     names = {trace["name"] for trace in traces}
-    assert any(ids["yoyo"][:8] in name for name in names)
-    assert any(ids["web-mk"][:8] in name for name in names)
+    assert {"yoyo · simulate · simulation", "web-mk · simulate · simulation"} <= names
     screenshot(browser, "workflow-compare")
     assert browser.get_logs() == []
 

@@ -40,47 +40,67 @@ class _Strict(BaseModel):
 
 
 class IntervalSpec(_Strict):
-    lower: BoundNumber = -math.inf
-    upper: BoundNumber = math.inf
+    lower: BoundNumber = Field(-math.inf, description="lower end of the interval [case units]")
+    upper: BoundNumber = Field(math.inf, description="upper end of the interval [case units]")
 
 
 class TimeSpec(_Strict):
-    lower: Number
-    upper: Number
-    guess: Number | None = None
+    lower: Number = Field(description="lower bound of the time [case units]")
+    upper: Number = Field(description="upper bound of the time [case units]")
+    guess: Number | None = Field(None, description="first guess of the time [case units]")
 
 
 class StateSpec(_Strict):
-    lower: BoundNumber = -math.inf
-    upper: BoundNumber = math.inf
-    initial: Number | IntervalSpec | None = None
-    final: Number | IntervalSpec | None = None
-    guess: Number | tuple[Number, Number] | None = None
-    scale: Number | None = None
+    lower: BoundNumber = Field(-math.inf, description="lower bound of the state [case units]")
+    upper: BoundNumber = Field(math.inf, description="upper bound of the state [case units]")
+    initial: Number | IntervalSpec | None = Field(
+        None, description="initial value (or interval) of the state [case units]"
+    )
+    final: Number | IntervalSpec | None = Field(
+        None, description="final value (or interval) of the state [case units]"
+    )
+    guess: Number | tuple[Number, Number] | None = Field(
+        None, description="first guess, a value or (initial, final) [case units]"
+    )
+    scale: Number | None = Field(None, description="typical size of the state [case units]")
 
 
 class ControlSpec(_Strict):
-    lower: BoundNumber = -math.inf
-    upper: BoundNumber = math.inf
-    guess: Number | None = None
-    scale: Number | None = None
+    lower: BoundNumber = Field(-math.inf, description="lower bound [case units]")
+    upper: BoundNumber = Field(math.inf, description="upper bound [case units]")
+    guess: Number | None = Field(None, description="first guess [case units]")
+    scale: Number | None = Field(None, description="typical size [case units]")
 
 
 class ConstraintSpec(_Strict):
-    expr: str
-    lower: BoundNumber | None = None
-    upper: BoundNumber | None = None
-    name: str | None = None
+    expr: str = Field(
+        description="the constrained expression of states, controls and constants [-]"
+    )
+    lower: BoundNumber | None = Field(
+        None, description="lower bound of the expression [case units]"
+    )
+    upper: BoundNumber | None = Field(
+        None, description="upper bound of the expression [case units]"
+    )
+    name: str | None = Field(None, description="name of the constraint in messages and tables [-]")
 
 
 class PhaseSpec(_Strict):
-    name: str
-    initial_time: Number | TimeSpec
-    final_time: Number | TimeSpec
-    segments: int = Field(4, ge=1, le=MAX_SEGMENTS)
-    nodes: int = Field(10, ge=2, le=MAX_NODES_PER_SEGMENT)
-    lagrange: str | None = None
-    guess: str = Field("linear", pattern="^(linear|simulate)$")
+    name: str = Field(description="the phase's name [-]")
+    initial_time: Number | TimeSpec = Field(
+        description="t₀, the phase's initial time (or its bounds) [case units]"
+    )
+    final_time: Number | TimeSpec = Field(
+        description="t_f, the phase's final time (or its bounds) [case units]"
+    )
+    segments: int = Field(4, ge=1, le=MAX_SEGMENTS, description="segments of the initial mesh [-]")
+    nodes: int = Field(10, ge=2, le=MAX_NODES_PER_SEGMENT, description="nodes per segment [-]")
+    lagrange: str | None = Field(
+        None, description="integrand of the phase's Lagrange term (an expression) [cost/s]"
+    )
+    guess: str = Field(
+        "linear", pattern="^(linear|simulate)$", description="first guess: linear or simulate [-]"
+    )
     states: dict[str, StateSpec]
     controls: dict[str, ControlSpec] = {}
     dynamics: dict[str, str]
@@ -88,25 +108,29 @@ class PhaseSpec(_Strict):
 
 
 class ObjectiveSpec(_Strict):
-    mayer: str | None = None
+    mayer: str | None = Field(
+        None, description="Mayer term over endpoint values (an expression) [cost]"
+    )
 
 
 class LinkageSpec(_Strict):
-    left: str
-    right: str
+    left: str = Field(description="phase that ends at the link [-]")
+    right: str = Field(description="phase that starts at the link [-]")
     states: list[str] | None = None
-    time: bool = True
+    time: bool = Field(True, description="link the phase times too [-]")
 
 
 class ReferenceSpec(_Strict):
     """A published optimum to compare with (benchmarks): ``reference_tol`` bounds the error of
     the solved objective, relative unless ``absolute``."""
 
-    objective: float
-    reference_tol: float = Field(gt=0)
-    absolute: bool = False
-    source: str
-    note: str | None = None
+    objective: float = Field(description="the published optimal objective [case units]")
+    reference_tol: float = Field(
+        gt=0, description="bound on the objective's error, relative unless absolute [-]"
+    )
+    absolute: bool = Field(False, description="reference_tol is an absolute error [-]")
+    source: str = Field(description="where the published optimum comes from [-]")
+    note: str | None = Field(None, description="a note on the reference [-]")
 
     def error(self, objective: float) -> float:
         """The error of ``objective`` in the sense of ``reference_tol``."""
@@ -117,16 +141,24 @@ class ReferenceSpec(_Strict):
 class SolverSpec(_Strict):
     """Defaults for solving this case (the CLI's options override them)."""
 
-    solver: str | None = None
-    mesh_tol: float | None = Field(None, gt=0)
-    objective_tol: float | None = Field(None, gt=0)
-    nlp_tol: float | None = Field(None, gt=0)
-    max_mesh_iterations: int | None = Field(None, ge=1, le=100)
-    max_segments: int | None = Field(None, ge=1, le=MAX_TOTAL_NODES)
-    max_nodes: int | None = Field(None, ge=2, le=MAX_TOTAL_NODES)
+    solver: str | None = Field(None, description="NLP backend (solvers.BACKENDS) [-]")
+    mesh_tol: float | None = Field(
+        None, gt=0, description="relative mesh error that ends refinement [-]"
+    )
+    objective_tol: float | None = Field(
+        None, gt=0, description="relative objective change that ends refinement [-]"
+    )
+    nlp_tol: float | None = Field(None, gt=0, description="tolerance of the NLP solver [-]")
+    max_mesh_iterations: int | None = Field(
+        None, ge=1, le=100, description="most mesh refinement passes [-]"
+    )
+    max_segments: int | None = Field(
+        None, ge=1, le=MAX_TOTAL_NODES, description="most mesh segments [-]"
+    )
+    max_nodes: int | None = Field(None, ge=2, le=MAX_TOTAL_NODES, description="most mesh nodes [-]")
     #: Wall-clock budget of a solve [s]; the CLI's --max-seconds overrides it.
-    max_seconds: float | None = Field(None, gt=0)
-    refine: bool | None = None
+    max_seconds: float | None = Field(None, gt=0, description="wall-clock budget of a solve [s]")
+    refine: bool | None = Field(None, description="refine the mesh after the first solve [-]")
     #: Passed to the backend as is, e.g. ``{ hessian_approximation = "limited-memory" }`` for sqp.
     backend_options: dict[str, str | bool | int | float] | None = None
 

@@ -17,17 +17,21 @@ class SimulationOptions(BaseModel):
 
     t_start: float = Field(0.0, description="start time [s]")
     t_end: float = Field(300.0, description="end time [s]")
-    method: Literal["DOP853", "RK45", "Radau", "BDF", "LSODA"] = "DOP853"
-    rtol: float = Field(1e-9, gt=0, lt=1)
-    atol: float = Field(1e-9, gt=0)
+    method: Literal["DOP853", "RK45", "Radau", "BDF", "LSODA"] = Field(
+        "DOP853", description="integration method (scipy solve_ivp) [-]"
+    )
+    rtol: float = Field(1e-9, gt=0, lt=1, description="relative tolerance of the integrator [-]")
+    atol: float = Field(
+        1e-9, gt=0, description="absolute tolerance of the integrator [state units]"
+    )
     max_step: Bound = Field(math.inf, gt=0, description="largest solver step [s] (inf: none)")
-    max_rhs_evaluations: int = Field(3_000_000, gt=0, description="cap on model evaluations")
+    max_rhs_evaluations: int = Field(3_000_000, gt=0, description="cap on model evaluations [-]")
     max_wall_seconds: float = Field(60.0, gt=0, description="cap on wall-clock time [s]")
-    max_events: int = Field(10_000, gt=0, description="cap on regime switches (chattering)")
-    omega_limit: float = Field(1e3, gt=0, description="|ω| above this counts as diverged")
-    stop_on_hub_reversal: bool = False
-    stop_on_recoil: bool = False
-    stop_when_straight: bool = False
+    max_events: int = Field(10_000, gt=0, description="cap on regime switches (chattering) [-]")
+    omega_limit: float = Field(1e3, gt=0, description="|ω| above this counts as diverged [rad/s]")
+    stop_on_hub_reversal: bool = Field(False, description="stop when the hub turns back [-]")
+    stop_on_recoil: bool = Field(False, description="stop when the arms recoil [-]")
+    stop_when_straight: bool = Field(False, description="stop when the arms are straight [-]")
     deployed_alpha_tolerance: float | None = Field(None, gt=0, description="|α| band [rad]")
     deployed_alpha_rate_tolerance: float | None = Field(None, gt=0, description="|α̇| [rad/s]")
     deployed_hold_time: float = Field(0.0, ge=0, description="time inside the band [s]")

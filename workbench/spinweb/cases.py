@@ -50,9 +50,15 @@ class ModelSection(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    kind: Literal["hub-coiled", "spool-coiled"] = "hub-coiled"
-    pattern: str = "star"
-    coiling: Literal["clockwise", "counterclockwise"] = "clockwise"
+    kind: Literal["hub-coiled", "spool-coiled"] = Field(
+        "hub-coiled", description="the physics model: a hub-coiled or a spool-coiled web [-]"
+    )
+    pattern: str = Field(
+        "star", description="folding pattern name (workbench.spinweb.patterns) [-]"
+    )
+    coiling: Literal["clockwise", "counterclockwise"] = Field(
+        "clockwise", description="direction the arms coil around the hub [-]"
+    )
 
 
 class InitialSection(BaseModel):
@@ -60,15 +66,19 @@ class InitialSection(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    alpha_dot: float | None = None
-    omega: float | None = None
+    alpha_dot: float | None = Field(
+        None, description="α̇₀, initial arm rate; default from the model [rad/s]"
+    )
+    omega: float | None = Field(None, description="ω₀, initial hub rate instead of omega_0 [rad/s]")
 
 
 class CaseSection(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    name: str = Field("", max_length=200)
-    description: str = ""
+    name: str = Field(
+        "", max_length=200, description="the case's name, which its runs are stored under [-]"
+    )
+    description: str = Field("", description="one line on what the case is [-]")
 
 
 def _validated(cls: type[BaseModel], table: Mapping[str, Any], where: str) -> Any:

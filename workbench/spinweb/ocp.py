@@ -55,9 +55,11 @@ class PhaseMesh(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    segments: int = Field(12, ge=1, le=MAX_SEGMENTS)
-    nodes: int = Field(8, ge=3, le=MAX_NODES_PER_SEGMENT)
-    grading: float = Field(1.0, gt=0, le=100)
+    segments: int = Field(12, ge=1, le=MAX_SEGMENTS, description="segments of the initial mesh [-]")
+    nodes: int = Field(8, ge=3, le=MAX_NODES_PER_SEGMENT, description="LGL nodes per segment [-]")
+    grading: float = Field(
+        1.0, gt=0, le=100, description="width ratio of neighbouring segments [-]"
+    )
 
     @property
     def total_nodes(self) -> int:
@@ -94,17 +96,32 @@ class OCPSection(BolzaTerms):
     """
 
     default_lagrange: ClassVar[str] = COST_PRESETS["torque"]
-    cost: Literal["torque", "torque-and-rate"] | None = None
-    rate_weight: float = Field(0.0, ge=0, description="w of the case-3 cost [N² m² s² / rad²]")
-    free_final_time: bool = False
-    final_time_lower: float = Field(1.0, gt=0)
-    final_time_upper: float | None = Field(None, gt=0)
-    alpha_dot_bound: float = Field(10.0, gt=0, description="|α̇| bound keeping the NLP bounded")
-    omega_upper: float = Field(10.0, gt=0)
+    cost: Literal["torque", "torque-and-rate"] | None = Field(
+        None, description="a preset cost (COST_PRESETS) instead of lagrange [-]"
+    )
+    rate_weight: float = Field(
+        0.0, ge=0, description="w, weight of the case-3 cost [N² m² s² / rad²]"
+    )
+    free_final_time: bool = Field(
+        False, description="t_f free between final_time_lower and final_time_upper [-]"
+    )
+    final_time_lower: float = Field(1.0, gt=0, description="lower bound of a free t_f [s]")
+    final_time_upper: float | None = Field(
+        None, gt=0, description="upper bound of a free t_f; default 2 t_f [s]"
+    )
+    alpha_dot_bound: float = Field(
+        10.0, gt=0, description="|α̇| bound keeping the NLP bounded [rad/s]"
+    )
+    omega_upper: float = Field(
+        10.0, gt=0, description="upper bound of ω keeping the NLP bounded [rad/s]"
+    )
     coil_off_mesh: PhaseMesh = PhaseMesh(segments=12, nodes=8, grading=1.3)
     straight_mesh: PhaseMesh = PhaseMesh(segments=24, nodes=8, grading=1.0)
-    guess_law: str = "mk-modified"
-    guess_torque_max: float = Field(20e3, gt=0)
+    guess_law: str = Field(
+        "mk-modified",
+        description="feedback law that simulates the first guess (workbench.laws) [-]",
+    )
+    guess_torque_max: float = Field(20e3, gt=0, description="M̂, torque_max of the guess law [N m]")
 
     @model_validator(mode="after")
     def _mesh_size(self) -> OCPSection:

@@ -50,8 +50,12 @@ class PathSpec(ConstraintSpec):
     typical size of the expression, divides its NLP row and bounds (the rows are not scaled
     otherwise: ``nN >= 0`` on case 1 is reported infeasible unscaled, solved with scale = 1e3)."""
 
-    phase: str | None = None
-    scale: float = Field(1.0, gt=0)
+    phase: str | None = Field(
+        None, description="phase the constraint holds on; every phase if left out [-]"
+    )
+    scale: float = Field(
+        1.0, gt=0, description="typical size of the expression, divides its NLP row [case units]"
+    )
 
 
 class ParameterSpec(BaseModel):
@@ -60,9 +64,11 @@ class ParameterSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    lower: float
-    upper: float
-    guess: float | None = None
+    lower: float = Field(description="lower bound of the decision parameter [case units]")
+    upper: float = Field(description="upper bound of the decision parameter [case units]")
+    guess: float | None = Field(
+        None, description="first guess of the decision parameter [case units]"
+    )
 
     @model_validator(mode="after")
     def _ordered(self) -> ParameterSpec:
@@ -77,11 +83,15 @@ class BolzaTerms(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     parameters: dict[str, ParameterSpec] = {}
-    lagrange: str | None = Field(None, description="integrand of the Lagrange term, every phase")
-    mayer: str | None = Field(None, description="Mayer term over endpoint values")
+    lagrange: str | None = Field(
+        None, description="integrand of the Lagrange term, every phase (an expression) [cost/s]"
+    )
+    mayer: str | None = Field(
+        None, description="Mayer term over endpoint values (an expression) [cost]"
+    )
     path: list[PathSpec] = []
     boundary: list[ConstraintSpec] = []
-    torque_rate_bound: float | None = Field(None, gt=0, description="|dM/dt| bound [N m/s]")
+    torque_rate_bound: float | None = Field(None, gt=0, description="Ṁ_max, |dM/dt| bound [N m/s]")
     #: The case kind's cost when the file states neither ``lagrange`` nor ``mayer``.
     default_lagrange: ClassVar[str]
 

@@ -30,28 +30,34 @@ class WebParameters(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    pattern: str = Field("star", description="folding pattern name (workbench.spinweb.patterns)")
+    pattern: str = Field(
+        "star", description="folding pattern name (workbench.spinweb.patterns) [-]"
+    )
     side_length: float = Field(100.0, gt=0, description="S, side of the square web [m] (thesis)")
     hub_radius: float = Field(6.3, gt=0, description="r, hub radius [m] (thesis)")
     hub_mass: float = Field(100.0, gt=0, description="m_h, hub mass [kg] (thesis)")
     hub_inertia: float | None = Field(
-        None, gt=0, description="J_hub [kg m^2]; default m_h r^2 / 2 (REFERENCES §1 assumption)"
+        None, gt=0, description="J_hub, hub inertia [kg m^2]; default m_h r^2 / 2 (REFERENCES §1)"
     )
     web_mass: float = Field(122.0, ge=0, description="m_w, web mass [kg] (thesis)")
     corner_mass: float = Field(4.0, ge=0, description="m_c, total of all corner masses [kg]")
     tether_mass: float = Field(0.0, ge=0, description="m_t, total tether mass [kg] (LOFT)")
-    arms: int = Field(4, ge=1, description="n, number of arms (thesis)")
+    arms: int = Field(4, ge=1, description="n, number of arms [-] (thesis)")
     outer_radius: float | None = Field(
         None, gt=0, description="R, outer radius of a circular membrane/LOFT [m]; default S/2"
     )
     max_length: float | None = Field(
-        None, gt=0, description="L_max override [m]; default from the folding pattern"
+        None, gt=0, description="L_max, arm length override [m]; default from the folding pattern"
     )
     omega_0: float = Field(2 * math.pi / 5, gt=0, description="ω₀, initial hub rate [rad/s]")
     omega_f: float = Field(3 * math.pi / 10, gt=0, description="ω_f, target final rate [rad/s]")
-    omega_min: float = Field(math.pi / 20, ge=0, description="ω_min, lowest rate (OCP case 1)")
-    torque_bound: float = Field(50e3, gt=0, description="upper torque bound of the OCP [N m]")
-    final_time: float = Field(200.0, gt=0, description="t_f of the OCP [s]")
+    omega_min: float = Field(
+        math.pi / 20, ge=0, description="ω_min, lowest hub rate (OCP case 1) [rad/s]"
+    )
+    torque_bound: float = Field(
+        50e3, gt=0, description="M_max, upper torque bound of the OCP [N m]"
+    )
+    final_time: float = Field(200.0, gt=0, description="t_f, final time of the OCP [s]")
     initial_length: float = Field(0.5, gt=0, description="L₀, uncoiled length at start [m]")
 
     @property

@@ -60,10 +60,10 @@ class RequirementsSection(BaseModel):
 
     omega_min: float | None = Field(None, ge=0, description="ω ≥ ω_min throughout [rad/s]")
     omega_f: float | None = Field(None, gt=0, description="target final rate ω_f [rad/s]")
-    final_omega_tolerance: float = Field(0.01, gt=0, description="|ω(t_f) − ω_f| / ω_f bound")
+    final_omega_tolerance: float = Field(0.01, gt=0, description="|ω(t_f) − ω_f| / ω_f bound [-]")
     final_angle_tolerance: float = Field(0.01, gt=0, description="|α(t_f)| bound [rad]")
     final_angle_rate_tolerance: float = Field(0.001, gt=0, description="|α̇(t_f)| bound [rad/s]")
-    residual_window: float = Field(0.2, gt=0, le=1, description="share of the run at its end")
+    residual_window: float = Field(0.2, gt=0, le=1, description="share of the run at its end [-]")
     residual_amplitude: float = Field(0.01, gt=0, description="max |α| over the window [rad]")
     torque_max: float | None = Field(None, gt=0, description="M ≤ M_max [N m]")
     torque_rate_max: float | None = Field(None, gt=0, description="|dM/dt| ≤ Ṁ_max [N m/s]")

@@ -57,11 +57,11 @@ class SpoolGuessLaw(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    torque_max: float = Field(1000.0, ge=0)
-    release_time: float = Field(60.0, gt=0)
-    ramp_time: float = Field(20.0, gt=0)
-    slow_rate: float = Field(0.5, ge=0)
-    fast_rate: float = Field(1.0, gt=0)
+    torque_max: float = Field(1000.0, ge=0, description="M̂, peak torque of the guess law [N m]")
+    release_time: float = Field(60.0, gt=0, description="time the guess law releases the spool [s]")
+    ramp_time: float = Field(20.0, gt=0, description="ramp time of the guess law's torque [s]")
+    slow_rate: float = Field(0.5, ge=0, description="L̇ of the slow deployment [m/s]")
+    fast_rate: float = Field(1.0, gt=0, description="L̇ of the fast deployment [m/s]")
 
 
 #: The cost when a spool case states none (the module docstring's assumption).
@@ -76,7 +76,9 @@ class SpoolOCPSection(BolzaTerms):
     tension_bound: float = Field(2e4, gt=0, description="nN_max [N]")
     phi_bound: float = Field(1.5, gt=0, description="|φ| bound keeping the NLP bounded [rad]")
     rate_bound: float = Field(10.0, gt=0, description="|φ̇| and L̇ bound [rad/s, m/s]")
-    omega_upper: float = Field(10.0, gt=0)
+    omega_upper: float = Field(
+        10.0, gt=0, description="upper bound of ω keeping the NLP bounded [rad/s]"
+    )
     mesh: PhaseMesh = PhaseMesh(segments=40, nodes=6)
     guess: SpoolGuessLaw = SpoolGuessLaw()
 

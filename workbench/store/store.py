@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from datetime import UTC, datetime
 
 import pandas as pd
-from sqlalchemy import Engine, func, select
+from sqlalchemy import Engine, exists, func, select
 from sqlalchemy.dialects.postgresql import insert as postgresql_insert
 from sqlalchemy.dialects.sqlite import insert as sqlite_insert
 from sqlalchemy.exc import DBAPIError
@@ -245,6 +245,45 @@ class Store:
         )
         with self._reading() as connection:
             return int(connection.scalar(statement))
+
+    def run_details(self, run_ids: Sequence[str]) -> pd.DataFrame:
+        """Per run of ``run_ids``: its case hash, law (the payload's, else the options'),
+        verdict and verdicts (the payload's; None where absent), read from the JSON columns
+        without loading the records (labels and the runs table of the dashboard)."""
+        statement = select(
+            RunRow.id.label("run_id"), RunRow.case_hash,
+            func.coalesce(RunRow.payload["law"].as_string(), RunRow.options["law"].as_string()),
+            RunRow.payload["verdict"].as_string(), RunRow.payload["verdicts"],
+        ).where(RunRow.id.in_(list(run_ids)))  # fmt: skip
+        with self._reading() as connection:
+            rows = connection.execute(statement).all()
+        columns = ["run_id", "case_hash", "law", "verdict", "verdicts"]
+        return pd.DataFrame([tuple(row) for row in rows], columns=columns)
+
+    def case_definitions(self, hashes: Sequence[str]) -> dict[str, dict]:
+        """Stored case definitions by hash."""
+        statement = select(CaseRow.hash, CaseRow.definition).where(CaseRow.hash.in_(list(hashes)))
+        with self._reading() as connection:
+            return dict(connection.execute(statement).all())
+
+    def save_case(self, name: str, definition: dict) -> str:
+        """Store a case definition under ``name`` without running it; its hash."""
+        case = json_safe(definition)
+        case_hash = content_hash(case)
+        row = {"hash": case_hash, "name": name, "definition": case}
+        try:
+            with self.engine.begin() as connection:
+                connection.execute(self._insert(CaseRow.__table__), row)
+        except DBAPIError as error:
+            raise _write_error(error, self.url) from None
+        return case_hash
+
+    def saved_cases(self) -> list[tuple[str, str]]:
+        """(hash, name) of the stored cases that no run uses yet (saved by :meth:`save_case`)."""
+        used = exists().where(RunRow.case_hash == CaseRow.hash)
+        statement = select(CaseRow.hash, CaseRow.name).where(~used).order_by(CaseRow.name)
+        with self._reading() as connection:
+            return [tuple(row) for row in connection.execute(statement).all()]
 
     def find_key(self, key: str) -> str | None:
         """The newest finished run (status not in ``UNFINISHED``) with this key, or None."""

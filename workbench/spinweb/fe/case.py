@@ -38,18 +38,22 @@ class FESection(BaseModel):
     mesh_width: float = Field(2.5, gt=0, description="Δ, model mesh width [m]")
     youngs_modulus: float = Field(YOUNGS_MODULUS, gt=0, description="E_ca [Pa]")
     density: float = Field(DENSITY, gt=0, description="ρ_ca [kg/m³]")
-    folding: Literal["coiled", "incomplete-star", "star", "arms"] = "coiled"
+    folding: Literal["coiled", "incomplete-star", "star", "arms"] = Field(
+        "coiled", description="how the web starts folded [-]"
+    )
     fold_angle: float = Field(0.0, ge=0, le=3.141592653589793, description="θ of 'star' [rad]")
-    separation: float = Field(0.01, ge=0, lt=0.05, description="ϑ/α of the coiled arms")
-    perturbation: float = Field(0.0, ge=0, description="relative random spread of ϑ per arm")
-    seed: int | None = None
-    contact: bool = True
+    separation: float = Field(0.01, ge=0, lt=0.05, description="ϑ/α of the coiled arms [-]")
+    perturbation: float = Field(0.0, ge=0, description="relative random spread of ϑ per arm [-]")
+    seed: int | None = Field(None, description="random seed of the perturbation [-]")
+    contact: bool = Field(True, description="model contact between the web and the hub [-]")
     damping_beta: float = Field(0.0, ge=0, description="stiffness damping β [s]; 0 = off")
     t_end: float = Field(100.0, gt=0, description="simulated time [s]")
-    history_every: int = Field(50, ge=1, description="steps between history rows")
-    snapshots: int = Field(200, ge=2, le=5000, description="node snapshots kept for the animation")
-    compare: bool = Field(True, description="also run the analytical model")
-    threads: int = Field(1, ge=1, le=64, description="threads of the force pass; 1 = serial")
+    history_every: int = Field(50, ge=1, description="steps between history rows [-]")
+    snapshots: int = Field(
+        200, ge=2, le=5000, description="node snapshots kept for the animation [-]"
+    )
+    compare: bool = Field(True, description="also run the analytical model [-]")
+    threads: int = Field(1, ge=1, le=64, description="threads of the force pass; 1 = serial [-]")
 
 
 @dataclass(frozen=True)
