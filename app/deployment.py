@@ -18,6 +18,12 @@ PAUSE = {
 }
 
 
+#: The play/pause buttons and the time slider sit in a bottom margin of their own, below the
+#: x axis's tick labels and title (plotly's default puts the buttons over the y tick labels).
+CONTROLS_MARGIN = 170
+CONTROLS_Y = -0.22
+
+
 def deployment_animation(web, snapshots) -> go.Figure:
     """The FE animation (:mod:`workbench.spinweb.fe.animation`) with a pause button.
 
@@ -25,9 +31,11 @@ def deployment_animation(web, snapshots) -> go.Figure:
     """
     figure = animation_figure(web, snapshots)
     buttons = [*figure.layout.updatemenus[0].buttons, PAUSE]
-    figure.update_layout(
-        height=620, updatemenus=[{"type": "buttons", "buttons": buttons}], **LAYOUT
-    )
+    menu = {"type": "buttons", "buttons": buttons, "direction": "left", "showactive": False}
+    menu.update(x=0.0, xanchor="left", y=CONTROLS_Y, yanchor="top", pad={"t": 10, "r": 10})
+    figure.update_layout(height=620, updatemenus=[menu], **LAYOUT)
+    figure.layout.sliders[0].update(x=0.32, len=0.68, y=CONTROLS_Y, yanchor="top")
+    figure.update_layout(margin_b=CONTROLS_MARGIN)
     return figure
 
 

@@ -8,6 +8,7 @@ design its "closed_loop" and "optimal" frames, an FE run its history (t, omega, 
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Sequence
 
 import numpy as np
@@ -36,7 +37,31 @@ COLORS = qualitative.Plotly
 #: some 25 trace types (heatmap colour scales, 3-D scenes, ...): the pages draw scatter traces
 #: only, and each figure carries its template (4.4 of 7.2 kB, and its validation, saved).
 TEMPLATE = go.layout.Template(layout=pio.templates["plotly_white"].layout)
+#: Titles sit just above the plot area, below the plot toolbar (which takes the figure's top
+#: 30 px, right-aligned), so that the toolbar never covers a title.
+TEMPLATE.layout.title.update(y=1, yref="paper", yanchor="bottom", pad={"b": 10})
 LAYOUT = {"template": TEMPLATE, "font": {"size": 13}, "margin": {"l": 70, "r": 20, "t": 60}}
+
+
+def file_stem(text: str) -> str:
+    """A file name part from a label: lower-case letters, digits, dots and dashes only."""
+    return re.sub(r"[^a-z0-9.]+", "-", text.lower()).strip("-.") or "figure"
+
+
+def graph_config(name: str) -> dict:
+    """dcc.Graph's ``config``: the toolbar's image download saves "NAME.png" (NAME made a file
+    name part by part: "web-case1_mk-power-design_omega"), a second toolbar button (added to
+    every plot by assets/svg_download.js) saves "NAME.svg"; no plotly logo."""
+    filename = "_".join(file_stem(part) for part in name.split("_"))
+    return {"displaylogo": False, "toImageButtonOptions": {"filename": filename, "format": "png"}}
+
+
+def figure_name(what: str, records: Sequence) -> str:
+    """A figure's file name: the view, then the runs' case and title ("compare_web-case1_
+    mk-power-designed-for-effort_..."; at most three runs named, then "and-N-more")."""
+    named = [f"{record.case_name}-{title_of(record)}" for record in records[:3]]
+    more = [f"and-{len(records) - 3}-more"] if len(records) > 3 else []
+    return "_".join(file_stem(part) for part in [what, *named, *more])
 
 
 def column(frame: pd.DataFrame, quantity: str) -> pd.Series | None:
@@ -105,15 +130,24 @@ OPTIMAL_LINE = {"color": "black", "dash": "dash"}
 
 
 def _optimal_key(frame: pd.DataFrame) -> int:
-    """Identity of an optimal history (its samples), so that copies draw once."""
-    return int(pd.util.hash_pandas_object(frame, index=False).sum())
+    """Identity of an optimal solution (its t and ω samples, in any row order), so that copies
+    draw once: a solve's phases are the optimal history of a law fitted or designed to it."""
+    samples = frame[[name for name in ("t", "omega") if name in frame]]
+    return int(pd.util.hash_pandas_object(samples, index=False).sum())
+
+
+def _drawn_solves(records: Sequence) -> set[int]:
+    """The optimal solutions among the runs themselves (solves, drawn in their colour)."""
+    solves = [[frame for _, frame in series_of(r)] for r in records if r.kind == "solve"]
+    return {_optimal_key(pd.concat(frames)) for frames in solves if frames}
 
 
 def overlay_histories(records: Sequence) -> list[dict]:
     """(name, frame, line, group) of each history to draw: every run's own histories in the
-    run's colour (solid, dash, ... per history), each distinct optimal solution once."""
+    run's colour (solid, dash, ... per history), each distinct optimal solution once (none
+    where it is a solve among the runs)."""
     dashes = ("solid", "dash", "dot", "dashdot")
-    histories, seen = [], set()
+    histories, seen = [], _drawn_solves(records)
     labels = distinct([label_of(record) for record in records])
     for index, record in enumerate(records):
         color = COLORS[index % len(COLORS)]

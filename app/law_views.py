@@ -11,7 +11,16 @@ from typing import Any
 import pandas as pd
 from dash import dcc, html
 
-from .figures import LAYOUT, column, label_of, overlay_figure, short_id, title_of
+from .figures import (
+    LAYOUT,
+    column,
+    figure_name,
+    graph_config,
+    label_of,
+    overlay_figure,
+    short_id,
+    title_of,
+)
 from .layout import table
 from .verdicts import badge, verdict_rows
 
@@ -103,12 +112,15 @@ def laws_comparison(records) -> list:
     parts = [
         html.H3("Laws"),
         table(_law_rows(records), "laws-table"),
-        dcc.Graph(id="laws-figure", figure=figure),
+        dcc.Graph(
+            id="laws-figure", figure=figure, config=graph_config(figure_name("laws", records))
+        ),
     ]
     front = front_frame(records)
     if not front.empty:
         fig = front_figure(front).update_layout(height=380, **LAYOUT)
-        parts.append(dcc.Graph(id="laws-front", figure=fig))
+        config = graph_config(figure_name("front", records))
+        parts.append(dcc.Graph(id="laws-front", figure=fig, config=config))
     return [html.Div(parts, className="panel laws-comparison")]
 
 

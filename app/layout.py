@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from typing import Any
+from urllib.parse import parse_qs, urlencode
 
 import dash
-from dash import dcc, html
+from dash import Input, Output, callback, dcc, html
 
 from .labels import distinct, labelled_rows
 from .records import recent_runs
@@ -18,11 +19,19 @@ PAGES = (
     ("/run", "Run"),
     ("/runs", "Runs"),
     ("/trajectories", "Trajectories"),
+    ("/compare", "Compare"),
     ("/evidence", "Evidence"),
     ("/laws", "Laws"),
     ("/web", "Web"),
     ("/export", "Export"),
 )
+
+
+#: Pages that do not read ``?runs=``: their top-bar links never carry it.
+WITHOUT_RUNS = ("/", "/run", "/runs")
+#: The frame's view of the address bar: pages write their state into its search string
+#: (refresh=False: the address changes, the page is not rendered again).
+URL = "frame-url"
 
 
 def frame() -> html.Div:
@@ -33,10 +42,24 @@ def frame() -> html.Div:
             html.Div(
                 [html.Span("Spin-web workbench", className="brand"), *links], className="topbar"
             ),
+            dcc.Location(id=URL, refresh=False),
             dcc.Store(id="current-case", storage_type="session"),
             html.Div(dash.page_container, className="page"),
         ]
     )
+
+
+#: What an empty page says (instead of blank axes).
+NO_RUNS = "no runs chosen: tick runs on the Runs page, or solve a case on the Run page"
+NOTHING_TO_DRAW = (
+    "nothing to draw: the chosen runs store no time histories (a robustness study's results "
+    "are on the Laws page)"
+)
+
+
+def notice(text: str, element_id: str = "page-notice") -> html.P:
+    """A page's what-to-do line where it has nothing to show (class "notice")."""
+    return html.P(text, id=element_id, className="notice muted")
 
 
 def table(rows: Sequence[Mapping[str, Any]], table_id: str | None = None) -> html.Table:
@@ -46,7 +69,7 @@ def table(rows: Sequence[Mapping[str, Any]], table_id: str | None = None) -> htm
 
     def cell(value: Any) -> str:
         if isinstance(value, float):
-            return f"{value:.6g}"
+            return f"{value:.6g}" if value == value else "—"  # NaN: the row has no such value
         return "" if value is None else str(value)
 
     head = html.Tr([html.Th(column) for column in columns])
@@ -85,3 +108,35 @@ def run_picker(
 def split_ids(text: str | None) -> list[str]:
     """Run ids from a ``?runs=a,b`` query value."""
     return [part for part in (text or "").split(",") if part]
+
+
+def runs_search(run_ids: Sequence[str] | str | None, **more: str | None) -> str:
+    """The search string "?runs=a,b" (and ``more`` keys that have a value; "" for none)."""
+    ids = [run_ids] if isinstance(run_ids, str) else list(run_ids or [])
+    query = {"runs": ",".join(ids), **more}
+    kept = {key: value for key, value in query.items() if value}
+    return "?" + urlencode(kept, safe=",") if kept else ""
+
+
+@callback(
+    [Output(f"nav-{title.lower()}", "href") for _, title in PAGES],
+    Input(URL, "search"),
+)
+def keep_runs_in_links(search):
+    """Top-bar links to the pages that read runs carry the current address's ``?runs=``."""
+    runs = parse_qs((search or "").lstrip("?")).get("runs", [""])[0]
+    query = runs_search(split_ids(runs))
+    return [path if path in WITHOUT_RUNS else path + query for path, _ in PAGES]
+
+
+def keep_choice_in_url(picker_id: str) -> None:
+    """Write the runs chosen in ``picker_id`` into the address bar (``?runs=``), so that the
+    address of a view reproduces it and the top-bar links carry the choice."""
+
+    @callback(
+        Output(URL, "search", allow_duplicate=True),
+        Input(picker_id, "value"),
+        prevent_initial_call=True,
+    )
+    def choice_to_url(run_ids):
+        return runs_search(run_ids)

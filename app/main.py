@@ -20,7 +20,17 @@ from .layout import frame
 from .plotly_bundle import serve_basic_bundle
 from .security import PasswordCheck, secure
 
-PAGE_MODULES = ("cases", "run", "runs", "trajectories", "evidence", "laws", "web", "export")
+PAGE_MODULES = (
+    "cases",
+    "run",
+    "runs",
+    "trajectories",
+    "compare",
+    "evidence",
+    "laws",
+    "web",
+    "export",
+)
 _APP: dict[str, Dash] = {}
 
 

@@ -13,11 +13,15 @@ from dash import Input, Output, State, callback, dcc, html, no_update
 from workbench.errors import InputError
 from workbench.spinweb.design.table import FORMATS, table_from_records, write_table
 
-from ..layout import run_picker, split_ids, table
+from ..layout import keep_choice_in_url, notice, run_picker, split_ids, table
 from ..records import load_records
 
 SUFFIX = {"csv": "csv", "json": "json", "latex": "tex", "xlsx": "xlsx"}
 PREVIEW = ("case", "law", "mode", "fitted", "fit_error", "omega_min", "fit_run_id")
+NO_FITS = (
+    "no fit runs chosen: pick fit runs above, tick them on the Runs page, or fit a law on the "
+    "Run page"
+)
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
@@ -63,7 +67,7 @@ def table_file(frame, fmt: str) -> bytes:
 def preview_content(run_ids):
     """The law table of the chosen runs (rendered with the page, and again on a new choice)."""
     if not run_ids:
-        return html.P("Choose fit runs above.", className="muted")
+        return notice(NO_FITS)
     try:
         frame = law_table(run_ids)
     except InputError as error:
@@ -96,3 +100,6 @@ def download(_clicks, run_ids, fmt):
     except InputError as error:
         return no_update, str(error)
     return dcc.send_bytes(content, f"control-laws.{SUFFIX[fmt]}"), ""
+
+
+keep_choice_in_url("export-runs")

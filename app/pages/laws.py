@@ -16,10 +16,12 @@ from dash import Input, Output, callback, dcc, html
 from workbench.errors import InputError
 
 from ..design_action import design_panel
-from ..figures import LAYOUT, label_of
+from ..downloads import register_trajectory_download, trajectory_download_controls
+from ..figures import LAYOUT, figure_name, graph_config, label_of
 from ..law_views import JUDGED_KINDS, law_panel, laws_comparison
-from ..layout import run_picker, split_ids
+from ..layout import keep_choice_in_url, notice, run_picker, split_ids
 from ..records import load_records
+from ..store_access import get_store
 
 LAW_KINDS = ("fit", "design", "robust")
 MARGIN_AXES = {"delay": "actuator delay [s]", "scale": "M̂ scale factor [-]"}
@@ -30,7 +32,13 @@ def layout(runs: str | None = None, **_query) -> html.Div:
     return html.Div(
         [
             html.H2("Laws"),
-            run_picker("Fit, design and robustness runs", "laws-runs", chosen, LAW_KINDS),
+            run_picker(
+                "Fit, design and robustness runs",
+                "laws-runs",
+                chosen,
+                LAW_KINDS,
+                extra=[trajectory_download_controls("laws")],
+            ),
             html.Div(laws_content(chosen), id="laws-content"),
             design_panel(),
         ]
@@ -90,7 +98,12 @@ def _robust_panel(record) -> html.Div:
         if low is not None and high is not None:
             headline += f" (95 % interval {100 * low:.1f} – {100 * high:.1f} %)"
     figures = [margin_figure(axis, record) for axis in MARGIN_AXES]
-    graphs = [dcc.Graph(figure=fig, className="column") for fig in figures if fig is not None]
+    config = graph_config(figure_name("robustness", [record]))
+    graphs = [
+        dcc.Graph(figure=fig, className="column", config=config)
+        for fig in figures
+        if fig is not None
+    ]
     design = payload.get("design") or {}
     if design.get("message"):
         headline += f"; design aid: {design['message']}"
@@ -120,7 +133,18 @@ def laws_content(run_ids):
             panels.append(_robust_panel(record))
         else:
             panels.append(html.P(f"{label_of(record)} is a {record.kind} run, not a law"))
-    return panels or html.P("Choose fit, design or robustness runs above.", className="muted")
+    return panels or notice(empty_text())
+
+
+def empty_text() -> str:
+    """What to do on a Laws page with no runs chosen (no law runs stored at all: design one)."""
+    store = get_store()
+    if not any(store.count(kind=kind) for kind in LAW_KINDS):
+        return "no fits yet: design a law below (Design to this case), or fit one on the Run page"
+    return (
+        "no law runs chosen: pick fit, design or robustness runs above, or tick them on the "
+        "Runs page"
+    )
 
 
 @callback(
@@ -128,3 +152,7 @@ def laws_content(run_ids):
 )
 def show_laws(run_ids):
     return laws_content(run_ids)
+
+
+register_trajectory_download("laws", "laws-runs")
+keep_choice_in_url("laws-runs")

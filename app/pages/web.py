@@ -18,10 +18,17 @@ from workbench.errors import InputError
 
 from ..cache import get_cache
 from ..deployment import deployment_animation, stored_animation
-from ..figures import LAYOUT, label_of, overlay_figure
-from ..layout import run_picker, split_ids
+from ..downloads import register_trajectory_download, trajectory_download_controls
+from ..figures import figure_name, graph_config, label_of, overlay_figure, series_of
+from ..layout import NOTHING_TO_DRAW, keep_choice_in_url, notice, run_picker, split_ids
 from ..records import load_record
 from ..store_access import fresh_store
+
+NO_FE_RUN = (
+    "no FE run chosen: choose one above, tick one on the Runs page, or launch an fe case on "
+    "the Run page"
+)
+REPLAYING = "replaying the FE run for its animation (progress above)…"
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
@@ -42,6 +49,7 @@ def layout(runs: str | None = None, **_query) -> html.Div:
                     html.Div(message, id="web-message", className="muted"),
                     html.Progress(id="web-progress", value="0", max="100"),
                     html.Div(id="web-progress-text", className="muted"),
+                    trajectory_download_controls("web"),
                     dcc.Store(id="web-replay"),
                     *pending,
                 ],
@@ -49,8 +57,8 @@ def layout(runs: str | None = None, **_query) -> html.Div:
             ),
             html.Div(
                 [
-                    dcc.Graph(id="web-animation", figure=animation, className="column"),
-                    dcc.Graph(id="web-omega", figure=omega, className="column"),
+                    html.Div(animation, id="web-animation-slot", className="column"),
+                    html.Div(omega, id="web-omega-slot", className="column"),
                 ],
                 className="row",
             ),
@@ -61,14 +69,13 @@ def layout(runs: str | None = None, **_query) -> html.Div:
 dash.register_page(__name__, path="/web", title="Web", name="Web", layout=layout)
 
 
-def _empty(title: str) -> go.Figure:
-    fig = go.Figure()
-    fig.update_layout(title=title, height=620, **LAYOUT)
-    return fig
-
-
 def _key(run_id: str) -> str:
     return f"web-animation:{run_id}"
+
+
+def animation_graph(record, figure: go.Figure) -> dcc.Graph:
+    config = graph_config(figure_name("web", [record]) + "_deployment")
+    return dcc.Graph(id="web-animation", figure=figure, config=config)
 
 
 def replayed_animation(record, progress) -> go.Figure:
@@ -82,33 +89,43 @@ def replayed_animation(record, progress) -> go.Figure:
     return figure
 
 
-def web_content(run_id: str | None) -> tuple[go.Figure, str, go.Figure, str | None]:
-    """(ω and M figure, message, animation, run id to replay or None) of an FE run: the stored
-    (or cached) animation at once; a run stored without frames asks for a replay."""
+def _omega_part(record):
+    if not series_of(record):
+        return notice(NOTHING_TO_DRAW, "web-notice")
+    omega = overlay_figure([record], ("omega", "torque"))
+    omega.update_layout(height=620, title="ω(t) and M(t) (FE; analytical model when compared)")
+    config = graph_config(figure_name("web", [record]) + "_omega")
+    return dcc.Graph(id="web-omega", figure=omega, config=config)
+
+
+def web_content(run_id: str | None):
+    """(ω and M plot, message, animation, run id to replay or None) of an FE run: the stored
+    (or cached) animation at once; a run stored without frames asks for a replay.  Where there
+    is nothing to draw, the plots are what-to-do lines."""
     if not run_id:
-        return _empty("Choose an FE run"), "", _empty("Choose an FE run"), None
+        return notice(NO_FE_RUN, "web-notice"), "", None, None
     try:
         record = load_record(run_id)
     except InputError as error:
-        return _empty("ω(t)"), str(error), _empty(f"No animation: {error}"), None
-    omega = overlay_figure([record], ("omega", "torque"))
-    omega.update_layout(height=620, title="ω(t) and M(t) (FE; analytical model when compared)")
+        return notice(str(error), "web-notice"), "", None, None
     message = f"{label_of(record)}: {record.status} ({record.message})"
+    omega = _omega_part(record)
     if record.kind != "fe":
-        return omega, message, _empty(f"No animation: a {record.kind} run"), None
+        text = f"no animation: {label_of(record)} is a {record.kind} run; choose an FE run"
+        return omega, message, notice(text, "web-animation-notice"), None
     stored = stored_animation(record)
     if stored is not None:
-        return omega, message, stored, None
+        return omega, message, animation_graph(record, stored), None
     cached = get_cache().get(_key(run_id))
     if cached is not None:
-        return omega, message, go.Figure(cached), None
-    return omega, message, _empty("Replaying the FE run for its animation…"), run_id
+        return omega, message, animation_graph(record, go.Figure(cached)), None
+    return omega, message, notice(REPLAYING, "web-animation-notice"), run_id
 
 
 @callback(
-    Output("web-omega", "figure"),
+    Output("web-omega-slot", "children"),
     Output("web-message", "children"),
-    Output("web-animation", "figure"),
+    Output("web-animation-slot", "children"),
     Output("web-replay", "data"),
     Input("web-run", "value"),
     prevent_initial_call=True,
@@ -129,7 +146,7 @@ def start_pending_replay(run_id):
 
 
 @callback(
-    Output("web-animation", "figure", allow_duplicate=True),
+    Output("web-animation-slot", "children", allow_duplicate=True),
     Input("web-replay", "data"),
     background=True,
     progress=[Output("web-progress", "value"), Output("web-progress-text", "children")],
@@ -145,6 +162,10 @@ def replay_animation(set_progress, run_id):
             raise InputError(f"run {run_id[:8]}", f"is a {record.kind} run", "choose an FE run")
         figure = replayed_animation(record, progress)
     except InputError as error:
-        return _empty(f"No animation: {error}")
+        return notice(f"no animation: {error}", "web-animation-notice")
     set_progress(("100", "animation ready: play, pause or drag the time slider"))
-    return figure
+    return animation_graph(record, figure)
+
+
+register_trajectory_download("web", "web-run")
+keep_choice_in_url("web-run")

@@ -29,6 +29,11 @@ READY = {
     "/run": ("#run-case:not(:empty)", "#run-options-hint:not(:empty)"),
     "/runs": ("#runs-grid .ag-row .ag-cell", "#runs-count:not(:empty)"),
     "/trajectories": ("#trajectory-table", "#trajectory-figure g.trace"),
+    "/compare": (
+        "#compare-table tbody tr",
+        "#compare-overlay g.trace",
+        "#compare-difference g.trace",
+    ),
     "/evidence": ("#evidence-costates g.trace", "#evidence-mesh g.trace"),
     "/laws": ("#laws-figure g.trace", ".robust-panel .js-plotly-plot g.trace"),
     "/web": ("#web-animation g.trace", "#web-omega g.trace"),
@@ -63,6 +68,7 @@ def page_query(path: str, ids: dict) -> str:
     """Each page opened on runs it can show (the Cases and Run pages need none)."""
     runs = {
         "/trajectories": f"{ids['yoyo']},{ids['web-mk']}",
+        "/compare": f"{ids['design']},{ids['demo-solve']}",
         "/evidence": ids["solve"],
         "/laws": f"{ids['fit']},{ids['robust']}",
         "/web": ids["fe"],
