@@ -1,40 +1,55 @@
-"""Run: launch a solve, simulate, fit, design, robust or FE job on the current case with the
-shared launcher (:mod:`app.launch`: a background callback with progress and cancel); the record
-is stored and opens in the run view (Trajectories, or Web for an FE run, Laws for fit, design
-and robust)."""
+"""Run: launch a job on the current case with the shared launcher (:mod:`app.launch`: a
+background callback with progress, cancel and a status line); only the kinds of run the case
+fits are offered (:data:`app.casework.RUN_KINDS_FOR`), and the chosen kind's options are form
+fields with their defaults (:mod:`app.job_forms`), an "Advanced (JSON)" box overriding them.
+
+``/run?solve=ID`` is "fit or design a law to this solve": the stored solve's case becomes the
+current case, the design kind is chosen and ``solve_run_id`` is filled in with the solve's id.
+"""
 
 from __future__ import annotations
 
-import json
-
 import dash
-from dash import Input, Output, State, callback, dcc, html, no_update
+from dash import ALL, Input, Output, State, callback, dcc, html, no_update
 
 from workbench.errors import InputError
-from workbench.numbers import case_json
-from workbench.store import RUN_KINDS
 
-from ..casework import RUN_KINDS_FOR
+from ..casework import RUN_KINDS_FOR, validate_case
+from ..job_forms import FIELD, job_options, options_form
 from ..launch import launch_controls, register_launcher
+from ..store_access import get_store
+from .cases import STORED_PREFIX
+from .cases import _current as current_case
 
-#: The kind of run chosen when the page opens (until the current case asks for another).
-DEFAULT_KIND = "simulate"
+#: The kind chosen when the page opens on a solve (``?solve=``).
+SOLVE_KIND = "design"
+ADVANCED_HINT = "A JSON object; its keys override the fields above (tables such as closed_loop)."
 
 
-def layout(**_query) -> html.Div:
+def layout(solve: str | None = None, **_query) -> html.Div:
+    solve_id, solve_message = stored_solve(solve)
+    kind = SOLVE_KIND if solve_id else None
+    prefill = {"solve_run_id": solve_id} if solve_id else {}
     return html.Div(
         [
             html.H2("Run"),
+            dcc.Store(id="run-solve", data=solve_id),
+            html.Div(solve_message, id="run-solve-message", className="status-bad"),
             html.Div(
                 [
                     html.Div(id="run-case", className="muted"),
                     html.Label("Kind of run"),
-                    dcc.RadioItems(
-                        id="run-kind", options=list(RUN_KINDS), value=DEFAULT_KIND, inline=True
+                    dcc.RadioItems(id="run-kind", options=[], value=kind, inline=True),
+                    html.Div(options_hint(kind), id="run-options-hint", className="muted"),
+                    html.Div(options_form(kind, prefill) if kind else [], id="run-options-form"),
+                    html.Details(
+                        [
+                            html.Summary("Advanced (JSON)"),
+                            html.Div(ADVANCED_HINT, className="muted"),
+                            dcc.Textarea(id="run-options", value="{}", style={"width": "100%"}),
+                        ],
+                        id="run-advanced",
                     ),
-                    html.Label("Options (a JSON object; see the defaults below)"),
-                    dcc.Textarea(id="run-options", value="{}", style={"width": "100%"}),
-                    html.Div(options_hint(DEFAULT_KIND), id="run-options-hint", className="muted"),
                     *launch_controls("run"),
                 ],
                 className="panel",
@@ -46,69 +61,107 @@ def layout(**_query) -> html.Div:
 dash.register_page(__name__, path="/run", title="Run", name="Run", layout=layout)
 
 
+def stored_solve(solve: str | None) -> tuple[str | None, str]:
+    """The full id of the stored solve ``?solve=`` names (None without one), and the error
+    when it names no stored solve."""
+    if not solve:
+        return None, ""
+    try:
+        record = get_store().load(solve.strip())
+    except InputError as error:
+        return None, f"✘ {error}"
+    if record.kind != "solve":
+        return None, f"✘ run {solve}: is a {record.kind} run; give the id of a solve run"
+    return record.run_id, ""
+
+
+def solve_label(solve: str) -> str:
+    """The current case's label once the solve's case is current (as the Cases page's)."""
+    return f"{STORED_PREFIX}{solve}"
+
+
+def options_hint(kind: str | None) -> str:
+    if not kind:
+        return "No kind of run: choose a case on the Cases page first."
+    return f"{kind} options, their defaults shown:"
+
+
+def kinds_for(current: dict | None) -> tuple[str, ...]:
+    """The kinds of run the current case fits (none without a case)."""
+    return RUN_KINDS_FOR.get(current.get("kind"), ()) if current else ()
+
+
 @callback(
     Output("run-case", "children"),
+    Output("run-kind", "options"),
     Output("run-kind", "value"),
     Input("current-case", "data"),
     State("run-kind", "value"),
+    State("run-solve", "data"),
 )
-def show_case(current, kind):
-    """The current case; its first kind of run chosen (left as it is when it is already the
-    chosen one: the options hint rendered with the page stands, no second round trip)."""
+def show_case(current, kind, solve):
+    """The current case and the kinds it fits; the chosen kind kept when the case fits it,
+    else its first kind (on ``?solve=``, nothing changes until the solve's case is current)."""
+    if solve and (current or {}).get("label") != solve_label(solve):
+        return f"Opening the case of solve {solve[:8]}…", no_update, no_update
+    kinds = kinds_for(current)
     if not current:
-        return "No current case: choose one on the Cases page.", no_update
+        return "No current case: choose one on the Cases page.", [], None
     state = "valid" if current.get("valid") else f"invalid: {current.get('message')}"
-    kinds = RUN_KINDS_FOR.get(current.get("kind"), ("simulate",))
-    first = no_update if kinds[0] == kind else kinds[0]
-    return f"Current case: {current['name']} ({current['kind']}, {state})", first
+    chosen = no_update if kind in kinds else (kinds[0] if kinds else None)
+    text = f"Current case: {current['name']} ({current['kind']}, {state})"
+    return text, list(kinds), chosen
 
 
 @callback(
-    Output("run-options-hint", "children"), Input("run-kind", "value"), prevent_initial_call=True
+    Output("run-options-hint", "children"),
+    Output("run-options-form", "children"),
+    Input("run-kind", "value"),
+    State("run-solve", "data"),
+    prevent_initial_call=True,
 )
-def options_hint(kind):
-    """The options the chosen job accepts, with their defaults (the job module's OPTIONS)."""
-    from workbench.jobs import job_module
-
-    try:
-        defaults = getattr(job_module(kind), "OPTIONS", {})
-    except InputError as error:
-        return str(error)
-    if not defaults:
-        return f"The {kind} job takes no options."
-    return f"{kind} options and their defaults: {json.dumps(defaults)}"
+def show_options(kind, solve):
+    """The chosen kind's option fields (``solve_run_id`` filled in on ``?solve=``)."""
+    if not kind:
+        return options_hint(kind), []
+    return options_hint(kind), options_form(kind, {"solve_run_id": solve} if solve else {})
 
 
-#: Longest options text read [characters].
-MAX_OPTIONS_TEXT = 20_000
+@callback(
+    Output("current-case", "data", allow_duplicate=True),
+    Input("run-solve", "data"),
+    prevent_initial_call="initial_duplicate",
+)
+def case_of_solve(solve):
+    """On ``?solve=ID``: the stored solve's case as the current case (validated as the Cases
+    page validates a stored case)."""
+    if not solve:
+        return no_update
+    case = get_store().load(solve).case
+    return current_case(solve_label(solve), case, validate_case(case))
 
 
-def parse_options(text: str) -> dict:
-    """The options box as a JSON object (json.loads; never evaluated), as the jobs check it
-    (:func:`workbench.numbers.case_json`: no NaN, bounded nesting); ``db`` is refused: jobs run
-    on the dashboard's own store."""
-    if len(text or "") > MAX_OPTIONS_TEXT:
-        raise InputError("options", f"longer than {MAX_OPTIONS_TEXT} characters", "shorten them")
-    try:
-        options = json.loads(text or "{}")
-    except json.JSONDecodeError as error:
-        raise InputError(
-            "options", f"not JSON: {error.msg}", 'write e.g. {"samples": 100}'
-        ) from None
-    except RecursionError:
-        raise InputError("options", "nested too deeply", "flatten the object") from None
-    if not isinstance(options, dict):
-        raise InputError("options", "must be a JSON object", 'write e.g. {"samples": 100}')
-    if "db" in options:
-        raise InputError(
-            "options.db", "jobs run on the dashboard's own store", "remove the db option"
-        )
-    return case_json(options, "options")
+def run_request(
+    kind: str, values: list, ids: list[dict], options_text: str, current: dict
+) -> tuple[str, dict]:
+    """The Run page's job: the chosen kind (one the case fits) with the fields' options and
+    the advanced box's keys over them."""
+    kinds = kinds_for(current)
+    if kind not in kinds:
+        fits = ", ".join(kinds) or "none"
+        raise InputError("kind", f"a {kind} run does not fit this case", f"choose one of {fits}")
+    pairs = zip(ids, values, strict=True)
+    fields = {key["name"]: value for key, value in pairs if key["kind"] == kind}
+    return kind, job_options(kind, fields, options_text)
 
 
-def run_request(kind: str, options_text: str, _current: dict) -> tuple[str, dict]:
-    """The Run page's job: the chosen kind with the options box's object."""
-    return kind, parse_options(options_text)
-
-
-register_launcher("run", [State("run-kind", "value"), State("run-options", "value")], run_request)
+register_launcher(
+    "run",
+    [
+        State("run-kind", "value"),
+        State({"type": FIELD, "kind": ALL, "name": ALL}, "value"),
+        State({"type": FIELD, "kind": ALL, "name": ALL}, "id"),
+        State("run-options", "value"),
+    ],
+    run_request,
+)

@@ -200,9 +200,8 @@ def test_two_runs_compare(browser, seeded):
     link = browser.find_element("#runs-compare")
     wait_until(lambda: ids["web-mk"] in (link.get_attribute("href") or ""), timeout=PATIENCE)
     link.click()
-    browser.wait_for_element("#compare-table tbody tr", timeout=PATIENCE)
-    assert ids["yoyo"] in browser.driver.current_url and ids["web-mk"] in browser.driver.current_url
-    traces = wait_until(lambda: figure_data(browser, "compare-overlay"), timeout=PATIENCE)
+    browser.wait_for_element("#trajectory-table tbody tr:nth-child(2)", timeout=PATIENCE)
+    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=PATIENCE)
     names = {trace["name"] for trace in traces}
     assert {"yoyo · simulate · simulation", "web-mk · simulate · simulation"} <= names
     screenshot(browser, "workflow-compare")
@@ -240,17 +239,21 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
     browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=PATIENCE)
     browser.find_element("#nav-run").click()
     browser.wait_for_contains_text("#run-case", "web-case1", timeout=PATIENCE)
-    browser.wait_for_contains_text("#run-options-hint", '"solver": "ipopt"', timeout=PATIENCE)
+    solver = "//div[contains(@class, 'option-field')][label[text()='solver']]"
+    solver += "//*[contains(@class, 'dash-dropdown')]"
+    wait_until(lambda: browser.driver.find_element(By.XPATH, solver).text.strip() == "ipopt")
     launch, cancel = browser.find_element("#run-launch"), browser.find_element("#run-cancel")
     assert cancel.get_attribute("disabled")
     launch.click()
     # the job's first report ("starting solve ...", then the solver's mesh passes)
-    progress = wait_until(lambda: browser.find_element("#run-progress-text").text, timeout=PATIENCE)
+    status = lambda: browser.find_element("#run-status").text  # noqa: E731
+    progress = wait_until(lambda: status().startswith("running: ") and status(), timeout=PATIENCE)
     assert "solve" in progress or "mesh pass" in progress
     wait_until(lambda: launch.get_attribute("disabled") and not cancel.get_attribute("disabled"))
     screenshot(browser, "workflow-running-job")
     cancel.click()
     wait_until(lambda: not launch.get_attribute("disabled"), timeout=PATIENCE)
+    wait_until(lambda: status() == "cancelled: the job was stopped; nothing was stored")
     assert "/run" in browser.driver.current_url
     store = open_store(url)
     time.sleep(1.0)

@@ -106,7 +106,7 @@ def test_cli_numbers_are_checked_before_anything_runs(tmp_path, value):
 
 
 def test_job_options_with_nan_are_rejected_not_dropped(dashboard):
-    from app.pages.run import parse_options
+    from app.job_forms import parse_options
 
     record = run_job("solve", BRACHISTOCHRONE, {"mesh_tol": NAN})
     assert record.status == "invalid" and "mesh_tol" in record.message

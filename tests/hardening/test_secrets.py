@@ -63,11 +63,15 @@ def test_a_password_is_masked_in_everything_shown_or_stored(tmp_path):
     assert mask_passwords(URL) == "postgresql://bob:***@db.example.org:5432/runs"
 
 
+#: The Run page's current case, as far as the request reads it: a physics case (simulate fits).
+PHYSICS = {"kind": "physics"}
+
+
 def test_the_run_page_refuses_a_db_option(dashboard):
     from app.pages.run import run_request
 
     with pytest.raises(InputError, match="options.db"):
-        run_request("simulate", json.dumps({"db": "sqlite:////tmp/other.db"}), {})
+        run_request("simulate", [], [], json.dumps({"db": "sqlite:////tmp/other.db"}), PHYSICS)
 
 
 def test_the_design_action_passes_no_store_url(dashboard, monkeypatch):

@@ -37,10 +37,30 @@ OPTIONS = {
     "fe_case": None,
     "robust": None,
 }
+#: One line of help per option (units in brackets), as the dashboard's Run page shows it;
+#: ``design``, ``robust`` (tables) and ``fe_case`` are given as JSON.
+OPTION_HELP = {
+    "law": "law family to design (the law registry)",
+    "objective": "effort: least ∫M² dt [N²m²s]; closeness: nearest the optimal torque history",
+    "solve_run_id": "stored solve run as the reference (id or prefix); blank: solve the case",
+    "front": "also sweep the trade-off front of the requirements",
+}
+#: The value type of an option whose default is None (a blank form field leaves the default).
+BLANK_TYPES = {"solve_run_id": str}
 #: ``execute`` takes ``store_url=`` (the store that holds ``solve_run_id``).
 READS_STORE = True
 #: Options that may name a file on this machine (refused for cases from the dashboard).
 FILE_OPTIONS = ("fe_case",)
+
+
+def option_choices() -> dict[str, tuple[str, ...]]:
+    """The options with a closed set of values: the law registry's families, the objectives."""
+    from typing import get_args
+
+    from workbench.spinweb.design.designer import Objective
+    from workbench.spinweb.design.families import FAMILIES
+
+    return {"law": tuple(FAMILIES), "objective": get_args(Objective)}
 
 
 def _design_options(settings: dict):

@@ -31,6 +31,8 @@ from . import simulate
 from .common import case_folder, checked_options, scalar_metrics
 
 OPTIONS = {"compare": False}
+#: One line of help per option, as the dashboard's Run page shows it.
+OPTION_HELP = {"compare": "also run the analytical model and compare it with the FE web"}
 #: Node snapshots stored per FE run (evenly spaced over the run, first and last kept): the
 #: animation's frame count (workbench.spinweb.fe.animation.animation_figure, max_frames).
 DEPLOYMENT_FRAMES = 60

@@ -26,8 +26,25 @@ OPTIONS = {
     "solve_run_id": None,
     "closed_loop": {},
 }
+#: One line of help per option (units in brackets), as the dashboard's Run page shows it;
+#: ``closed_loop`` (a table) is given as JSON.
+OPTION_HELP = {
+    "law": "law family to fit (the law registry)",
+    "mode": "curve: fit the torque history; closed-loop: fit the closed-loop trajectory",
+    "solve_run_id": "stored solve run to fit to (id or prefix); blank: solve the case",
+}
+#: The value type of an option whose default is None (a blank form field leaves the default).
+BLANK_TYPES = {"solve_run_id": str}
 #: ``execute`` takes ``store_url=`` (the store that holds ``solve_run_id``).
 READS_STORE = True
+
+
+def option_choices() -> dict[str, tuple[str, ...]]:
+    """The options with a closed set of values: the law registry's families, the fit modes."""
+    from workbench.spinweb.design.families import FAMILIES
+    from workbench.spinweb.design.pipeline import MODES
+
+    return {"law": tuple(FAMILIES), "mode": MODES}
 
 
 def _check_model(case: dict, law: str) -> None:

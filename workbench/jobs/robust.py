@@ -21,6 +21,7 @@ from typing import Any
 
 from workbench.errors import InputError, input_error_from
 from workbench.limits import MAX_SAMPLES
+from workbench.spinweb.design.robustness import TARGET_PROBABILITY
 from workbench.store import RunRecord, to_record
 
 from .common import checked_options, stages
@@ -36,8 +37,30 @@ OPTIONS = {
     "safety_margin": 0.25,
     "robustness": {},
 }
+#: One line of help per option (units in brackets), as the dashboard's Run page shows it;
+#: ``parameters`` and ``robustness`` (tables) are given as JSON.
+OPTION_HELP = {
+    "law": "law family (the hub-coiled laws of the law registry)",
+    "samples": f"Monte-Carlo samples [1 to {MAX_SAMPLES}]",
+    "seed": "random seed of the samples",
+    "fit_run_id": "stored fit run whose law is sampled (id or prefix); blank: fit the case",
+    "mode": "how the law is fitted when no fit run is given",
+    "target": f"least success probability, 95 % lower bound [0 to 1]; blank: {TARGET_PROBABILITY}",
+    "safety_margin": "share added to the robust torque bound M̂ [fraction]",
+}
+#: The value type of an option whose default is None (a blank form field leaves the default).
+BLANK_TYPES = {"fit_run_id": str, "target": float}
 #: ``execute`` takes ``store_url=`` (the store that holds ``fit_run_id``).
 READS_STORE = True
+
+
+def option_choices() -> dict[str, tuple[str, ...]]:
+    """The options with a closed set of values: the hub-coiled laws, the fit modes."""
+    from workbench.spinweb.design.families import FAMILIES
+    from workbench.spinweb.design.pipeline import MODES
+
+    laws = tuple(key for key, family in FAMILIES.items() if family.model == "hub-coiled")
+    return {"law": laws, "mode": MODES}
 
 
 def _from_fit_record(run_id: str, store_url: str | None, key: str):
@@ -119,7 +142,6 @@ def execute(
 
     from workbench.spinweb.design.design_aid import recommend_torque
     from workbench.spinweb.design.robustness import (
-        TARGET_PROBABILITY,
         RobustnessOptions,
         run_robustness,
         success_limits,

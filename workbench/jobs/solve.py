@@ -19,6 +19,15 @@ from workbench.store.keys import json_safe
 from .common import checked_options, scalar_metrics
 
 OPTIONS = {"solver": "ipopt", "mesh_tol": None, "refine": True, "max_seconds": None}
+#: One line of help per option (units in brackets), as the dashboard's Run page shows it.
+OPTION_HELP = {
+    "solver": "NLP backend (the solver registry)",
+    "mesh_tol": "mesh tolerance [relative error]; blank: the case's [solver] value",
+    "refine": "refine the mesh until the tolerance holds",
+    "max_seconds": "wall-clock budget [s]; blank: the case's, else the default",
+}
+#: The value type of an option whose default is None (a blank form field leaves the default).
+BLANK_TYPES = {"mesh_tol": float, "max_seconds": float}
 #: The options that override the case's [solver] table, validated by its model (SolverSpec).
 SOLVER_OVERRIDES = ("mesh_tol", "max_seconds")
 METRICS = ("objective", "iterations", "solve_seconds", "setup_seconds", "max_defect")
@@ -29,6 +38,13 @@ def load(case: dict, source: str):
     from workbench.spinweb.case import OCP_KINDS, load_case
 
     return load_case(case, source, kinds=OCP_KINDS)
+
+
+def option_choices() -> dict[str, tuple[str, ...]]:
+    """The options with a closed set of values: the solver registry's backends."""
+    from solvers import BACKENDS
+
+    return {"solver": tuple(BACKENDS)}
 
 
 def check_solver(name: str) -> None:
