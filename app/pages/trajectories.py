@@ -8,20 +8,34 @@ from dash import Input, Output, callback, dcc, html
 
 from workbench.errors import InputError
 
-from ..figures import hamiltonian_figure, overlay_figure
-from ..layout import run_picker, split_ids, table
+from ..downloads import register_trajectory_download, trajectory_download_controls
+from ..figures import figure_name, graph_config, hamiltonian_figure, overlay_figure, series_of
+from ..layout import (
+    NO_RUNS,
+    NOTHING_TO_DRAW,
+    keep_choice_in_url,
+    notice,
+    run_picker,
+    split_ids,
+    table,
+)
 from ..records import load_records
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
     chosen = split_ids(runs)
-    summary, figure, solves = trajectories_content(chosen)
+    summary, plot, solves = trajectories_content(chosen)
     return html.Div(
         [
             html.H2("Trajectories"),
-            run_picker("Runs to overlay", "trajectory-runs", chosen),
+            run_picker(
+                "Runs to overlay",
+                "trajectory-runs",
+                chosen,
+                extra=[trajectory_download_controls("trajectory")],
+            ),
             html.Div(summary, id="trajectory-summary", className="panel"),
-            dcc.Graph(id="trajectory-figure", figure=figure, config={"displaylogo": False}),
+            html.Div(plot, id="trajectory-plot"),
             html.Div(solves, id="trajectory-solve"),
         ]
     )
@@ -60,7 +74,7 @@ def _summary(records) -> list:
         )
         row["message"] = record.message
         rows.append(row)
-    return [table(rows, "trajectory-table")] if rows else [html.Span("Choose runs above.")]
+    return [table(rows, "trajectory-table")] if rows else [notice(NO_RUNS)]
 
 
 def _solve_details(record) -> list:
@@ -72,28 +86,43 @@ def _solve_details(record) -> list:
     if convergence:
         parts.append(table(convergence))
     if any("hamiltonian" in frame for frame in record.trajectories.values()):
-        parts.append(dcc.Graph(figure=hamiltonian_figure(record)))
+        name = figure_name("hamiltonian", [record])
+        parts.append(dcc.Graph(figure=hamiltonian_figure(record), config=graph_config(name)))
     parts.append(dcc.Link("Fit or design a law to this solve", href=f"/run?solve={record.run_id}"))
     return [html.Div(parts, className="panel")]
 
 
+def overlay_plot(records):
+    """The overlay of the runs' histories, or the what-to-do line where none has any."""
+    if not records:
+        return None
+    if not any(series_of(record) for record in records):
+        return notice(NOTHING_TO_DRAW, "trajectory-notice")
+    config = graph_config(figure_name("trajectories", records))
+    return dcc.Graph(id="trajectory-figure", figure=overlay_figure(records), config=config)
+
+
 def trajectories_content(run_ids):
-    """(summary, overlay figure, solve details) of the chosen runs (rendered with the page, and
+    """(summary, overlay plot, solve details) of the chosen runs (rendered with the page, and
     again when the choice changes)."""
     try:
         records = load_records(run_ids or [])
     except InputError as error:
-        return html.Span(str(error), className="status-bad"), overlay_figure([]), []
+        return html.Span(str(error), className="status-bad"), None, []
     solves = [part for r in records if r.kind == "solve" for part in _solve_details(r)]
-    return _summary(records), overlay_figure(records), solves
+    return _summary(records), overlay_plot(records), solves
 
 
 @callback(
     Output("trajectory-summary", "children"),
-    Output("trajectory-figure", "figure"),
+    Output("trajectory-plot", "children"),
     Output("trajectory-solve", "children"),
     Input("trajectory-runs", "value"),
     prevent_initial_call=True,
 )
 def show_runs(run_ids):
     return trajectories_content(run_ids)
+
+
+register_trajectory_download("trajectory", "trajectory-runs")
+keep_choice_in_url("trajectory-runs")

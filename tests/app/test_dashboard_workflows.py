@@ -200,8 +200,9 @@ def test_two_runs_compare(browser, seeded):
     link = browser.find_element("#runs-compare")
     wait_until(lambda: ids["web-mk"] in (link.get_attribute("href") or ""), timeout=PATIENCE)
     link.click()
-    browser.wait_for_element("#trajectory-table tbody tr:nth-child(2)", timeout=PATIENCE)
-    traces = wait_until(lambda: figure_data(browser, "trajectory-figure"), timeout=PATIENCE)
+    browser.wait_for_element("#compare-table tbody tr", timeout=PATIENCE)
+    assert ids["yoyo"] in browser.driver.current_url and ids["web-mk"] in browser.driver.current_url
+    traces = wait_until(lambda: figure_data(browser, "compare-overlay"), timeout=PATIENCE)
     names = {trace["name"] for trace in traces}
     assert {"yoyo · simulate · simulation", "web-mk · simulate · simulation"} <= names
     screenshot(browser, "workflow-compare")
