@@ -1,7 +1,9 @@
-"""Cases: choose a case file, a stored case or an upload; edit it with messages beside each field;
-read its problem as equations.  The edited case becomes the session's current case.  Each edit
-is validated off the request thread within a budget (:mod:`app.validation`); meanwhile the
-status says "validating…" (the callbacks' ``running``)."""
+"""Cases: choose a case file, a saved or stored case or an upload; edit it with messages beside
+each field, each field with its schema unit and help (:mod:`app.case_schema`), closed sets as
+drop-downs; read its problem as equations; save the edited case under a new name or download it
+as TOML.  The edited case becomes the session's current case.  Each edit is validated off the
+request thread within a budget (:mod:`app.validation`); meanwhile the status says
+"validating…" (the callbacks' ``running``)."""
 
 from __future__ import annotations
 
@@ -13,11 +15,13 @@ from workbench.numbers import case_json
 
 from .. import casework
 from ..equations import Bold, Code, Math, Piece, case_equations
+from ..labels import shipped_cases
 from ..mathml import to_mathml
 from ..store_access import get_store
 
 DEFAULT_CASE = "cases/yoyo.toml"
 STORED_PREFIX = "stored:"
+SAVED_PREFIX = "saved:"
 STATUS_STYLE = {"marginTop": "0.5rem"}
 #: While a callback validates: "validating…" shown, the previous verdict hidden.
 VALIDATING = [
@@ -39,8 +43,35 @@ def _stored_options() -> list[dict[str, str]]:
     ]
 
 
-def layout(**_query) -> html.Div:
+def _saved_options() -> list[dict[str, str]]:
+    """The cases saved from this page that no run uses yet (a run of one lists it as stored)."""
+    return [
+        {"label": f"saved: {name}", "value": f"{SAVED_PREFIX}{case_hash}"}
+        for case_hash, name in get_store().saved_cases()
+    ]
+
+
+def _case_options() -> list[dict[str, str]]:
     files = [{"label": label, "value": label} for label in casework.catalogue()]
+    return files + _saved_options() + _stored_options()
+
+
+def _keeping() -> html.Div:
+    """Save the edited case under a new name, or download it as TOML."""
+    return html.Div(
+        [
+            dcc.Input(id="case-save-name", placeholder="new case name", type="text", size="20"),
+            html.Button("Save as a new case", id="case-save"),
+            html.Button("Download TOML", id="case-download-button"),
+            dcc.Download(id="case-download"),
+            html.Div(id="case-save-status"),
+        ],
+        className="row",
+        style={"marginTop": "0.5rem", "gap": "0.5rem", "alignItems": "center"},
+    )
+
+
+def layout(**_query) -> html.Div:
     return html.Div(
         [
             html.H2("Cases"),
@@ -53,7 +84,7 @@ def layout(**_query) -> html.Div:
                                     html.Label("Case"),
                                     dcc.Dropdown(
                                         id="case-choice",
-                                        options=files + _stored_options(),
+                                        options=_case_options(),
                                         value=DEFAULT_CASE,
                                         clearable=False,
                                         persistence=True,
@@ -73,6 +104,7 @@ def layout(**_query) -> html.Div:
                                         style={"marginTop": "0.5rem"},
                                     ),
                                     html.Div(id="case-status", style=STATUS_STYLE),
+                                    _keeping(),
                                 ],
                                 className="panel",
                             ),
@@ -94,28 +126,43 @@ def layout(**_query) -> html.Div:
 dash.register_page(__name__, path="/", title="Cases", name="Cases", layout=layout)
 
 
+def _input(field: casework.Field):
+    """The field's input: a dropdown for a closed set (the current value kept among the
+    choices, so that an unknown one is shown and named by the validator), else a text box."""
+    key = {"type": "case-field", "path": field.path, "text": int(field.is_text)}
+    choices = field.doc.choices
+    if choices:
+        options = list(choices) + ([field.text] if field.text not in ("", *choices) else [])
+        return dcc.Dropdown(
+            id=key, options=options, value=field.text or None, clearable=False, searchable=False
+        )
+    return dcc.Input(
+        id=key,
+        value=field.text,
+        placeholder=field.placeholder,
+        type="text",
+        debounce=True,
+        size="24",
+    )
+
+
 def _form(data: dict) -> list:
-    """Fieldsets of inputs, one per case section, each input with its message span."""
+    """Fieldsets of inputs, one per case section, each input with its unit (the schema's, in
+    brackets), its help as a tooltip and its message span."""
     sections: dict[str, list] = {}
     for field in casework.editable_fields(data):
-        key = {"type": "case-field", "path": field.path, "text": int(field.is_text)}
         sections.setdefault(field.section, []).append(
             html.Div(
                 [
                     html.Label(field.label, htmlFor=field.path),
-                    dcc.Input(
-                        id=key,
-                        value=field.text,
-                        placeholder=field.placeholder,
-                        type="text",
-                        debounce=True,
-                        size="24",
-                    ),
+                    _input(field),
+                    html.Span(f"[{field.doc.unit}]", className="field-unit"),
                     html.Span(
                         id={"type": "case-message", "path": field.path}, className="field-message"
                     ),
                 ],
                 className="field",
+                title=field.doc.help,
             )
         )
     return [html.Fieldset([html.Legend(name), *rows]) for name, rows in sections.items()]
@@ -191,6 +238,8 @@ def load_case(label, contents, filename, current):
             data = current["data"]
         elif label.startswith(STORED_PREFIX):
             data = get_store().load(label.removeprefix(STORED_PREFIX)).case
+        elif label.startswith(SAVED_PREFIX):
+            data = _saved_case(label.removeprefix(SAVED_PREFIX))
         else:
             data = casework.read_catalogue_case(label)
     except InputError as error:
@@ -229,3 +278,79 @@ def edit_case(values, current):
     messages = [str(error) if item["id"]["path"] == target else "" for item in ctx.outputs_list[0]]
     status = _status(data, error, target is None)
     return messages, status, _current(current["label"], data, error), _equations(data)
+
+
+def _saved_case(case_hash: str) -> dict:
+    definitions = get_store().case_definitions([case_hash])
+    if case_hash not in definitions:
+        raise InputError("case", "no saved case of that name is stored", "choose one from the list")
+    return definitions[case_hash]
+
+
+def _renamed(data: dict, name: str) -> dict:
+    """The case under a new name (``[case].name``, or a benchmark's top-level ``name``)."""
+    if "name" in data and "name" not in data.get("case", {}):
+        return {**data, "name": name}
+    return {**data, "case": {**data.get("case", {}), "name": name}}
+
+
+def _new_name(text: str | None) -> str:
+    """The name typed for a saved case; InputError when blank, too long or taken."""
+    name = (text or "").strip()
+    taken = set(shipped_cases())
+    taken |= {saved for _, saved in get_store().saved_cases()}
+    if not name or len(name) > 200:
+        raise InputError("new case name", "is blank or longer than 200 characters", "type a name")
+    if name in taken:
+        raise InputError("new case name", f"{name!r} is taken", "choose a name no case has")
+    return name
+
+
+def _valid_current(current: dict | None) -> dict:
+    if not current or not current.get("valid"):
+        raise InputError("case", "is not valid", "fix the field marked in the form first")
+    return current
+
+
+@callback(
+    Output("case-choice", "options"),
+    Output("case-choice", "value"),
+    Output("current-case", "data", allow_duplicate=True),
+    Output("case-save-status", "children"),
+    Input("case-save", "n_clicks"),
+    State("case-save-name", "value"),
+    State("current-case", "data"),
+    prevent_initial_call=True,
+)
+def save_case(clicks, text, current):
+    """Store the edited (valid) case under a new name and make it the session's case."""
+    if not clicks:  # the button rendered again with the page, not pressed
+        return no_update, no_update, no_update, no_update
+    try:
+        name = _new_name(text)
+        data = _renamed(_valid_current(current)["data"], name)
+        case_hash = get_store().save_case(name, data)
+    except InputError as error:
+        return no_update, no_update, no_update, html.Div(f"✘ {error}", className="status-bad")
+    label = f"{SAVED_PREFIX}{case_hash}"
+    saved = html.Div(f"✔ saved as {name}", className="status-ok")
+    return _case_options(), label, _current(label, data, None), saved
+
+
+@callback(
+    Output("case-download", "data"),
+    Output("case-save-status", "children", allow_duplicate=True),
+    Input("case-download-button", "n_clicks"),
+    State("current-case", "data"),
+    prevent_initial_call=True,
+)
+def download_case(clicks, current):
+    """The edited (valid) case as "NAME.toml" (the browser makes NAME a safe file name)."""
+    if not clicks:
+        return no_update, no_update
+    try:
+        current = _valid_current(current)
+    except InputError as error:
+        return no_update, html.Div(f"✘ {error}", className="status-bad")
+    text = casework.case_toml(current["data"])
+    return dcc.send_string(text, f"{current['name']}.toml"), ""
