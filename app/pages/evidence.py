@@ -11,11 +11,12 @@ from dash import Input, Output, callback, dcc, html
 from workbench.errors import InputError
 
 from .. import evidence_figures as evidence
-from ..figures import label_of
-from ..layout import run_picker, split_ids, table
+from ..figures import figure_name, graph_config, label_of
+from ..layout import keep_choice_in_url, notice, run_picker, split_ids, table
 from ..records import load_record
 
-GRAPH_CONFIG = {"displaylogo": False}
+#: What the page says before a solve is chosen.
+NO_SOLVE = "no solve chosen: pick one above, or solve a case on the Run page"
 
 
 def layout(runs: str | None = None, **_query) -> html.Div:
@@ -37,8 +38,11 @@ def _note(text: str, element_id: str | None = None) -> html.P:
     return html.P(text, className="muted", **props)
 
 
-def _graph(figure, graph_id: str) -> dcc.Graph:
-    return dcc.Graph(id=graph_id, figure=figure, config=GRAPH_CONFIG)
+def _graph(figure, graph_id: str, record) -> dcc.Graph:
+    """The figure, its PNG/SVG download named after the view and the solve."""
+    return dcc.Graph(
+        id=graph_id, figure=figure, config=graph_config(figure_name(graph_id, [record]))
+    )
 
 
 def hamiltonian_explanation(record) -> str:
@@ -83,17 +87,19 @@ def _costate_parts(record) -> list:
         ]
     parts = [
         html.H3("Costates"),
-        _graph(evidence.costate_figure(record), "evidence-costates"),
+        _graph(evidence.costate_figure(record), "evidence-costates", record),
         html.H3("Hamiltonian"),
         html.Div(
             [
                 html.Div(
-                    _graph(evidence.hamiltonian_figure(record), "evidence-hamiltonian"),
+                    _graph(evidence.hamiltonian_figure(record), "evidence-hamiltonian", record),
                     className="column",
                 ),
-                html.P(
-                    hamiltonian_explanation(record),
-                    id="evidence-hamiltonian-text",
+                html.Div(
+                    [
+                        html.P(hamiltonian_explanation(record), id="evidence-hamiltonian-text"),
+                        table(evidence.hamiltonian_rows(record), "evidence-hamiltonian-table"),
+                    ],
                     className="column",
                 ),
             ],
@@ -105,7 +111,7 @@ def _costate_parts(record) -> list:
     if switching is None:
         parts.append(_note("This solve stores no switching function."))
         return parts
-    parts.append(_graph(switching, "evidence-switching"))
+    parts.append(_graph(switching, "evidence-switching", record))
     arcs = evidence.bound_arcs(record)
     parts.append(
         table(arcs, "evidence-arcs")
@@ -120,11 +126,11 @@ def _mesh_parts(record) -> list:
     mesh = evidence.mesh_figure(record)
     return [
         html.H3("Mesh convergence"),
-        _graph(convergence, "evidence-convergence")
+        _graph(convergence, "evidence-convergence", record)
         if convergence is not None
         else _note("No mesh passes stored for this run."),
         html.H3("Final mesh"),
-        _graph(mesh, "evidence-mesh")
+        _graph(mesh, "evidence-mesh", record)
         if mesh is not None
         else _note(
             "Mesh not stored for this run (solved before the solve summary kept segment "
@@ -137,7 +143,7 @@ def _mesh_parts(record) -> list:
 def evidence_content(run_id: str | None) -> list:
     """The page below the picker for the chosen run (a message where it is no solve)."""
     if not run_id:
-        return [_note("Choose a solve above.", "evidence-message")]
+        return [notice(NO_SOLVE, "evidence-message")]
     try:
         record = load_record(run_id)
     except InputError as error:
@@ -161,3 +167,6 @@ def evidence_content(run_id: str | None) -> list:
 )
 def show_evidence(run_id):
     return evidence_content(run_id)
+
+
+keep_choice_in_url("evidence-run")

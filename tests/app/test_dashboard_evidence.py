@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from conftest import PATIENCE, screenshot
 from selenium.webdriver.common.by import By
-from test_dashboard_laws import load
+from test_dashboard_laws import load, shown, table_cells
 from test_dashboard_workflows import figure_data, open_page, wait_until
 
 GRAPHS = (
@@ -49,6 +49,8 @@ def test_the_seeded_solve_shows_its_evidence_from_the_store(browser, seeded):
     text = browser.find_element("#evidence-hamiltonian-text").text
     assert f"Here it is {record.metrics['hamiltonian_variation']:.3g}," in text
     assert "corner of the control" in text and "max_error" in text
+    (row,) = table_cells(browser, "evidence-hamiltonian-table")
+    assert row[0] == "main" and row[-1] == shown(record.metrics["hamiltonian_variation"])
     # Hager's control is unbounded: no bound arc to judge
     assert browser.find_elements("#evidence-arcs") == []
     assert "every arc is interior" in browser.find_element("#evidence-content").text
@@ -75,8 +77,10 @@ def test_a_run_that_is_no_solve_gets_a_message_not_axes(browser, seeded):
     )
     assert graph_count(browser) == 0
     screenshot(browser, "evidence-empty")
+    from app.pages.evidence import NO_SOLVE  # the page registers itself with the app
+
     open_page(browser, "/evidence")
-    assert browser.find_element("#evidence-message").text == "Choose a solve above."
+    assert browser.find_element("#evidence-message").text == NO_SOLVE
     assert browser.get_logs() == []
 
 
@@ -87,4 +91,20 @@ def test_trajectories_links_a_solve_to_its_evidence(browser, seeded):
     link.click()
     wait_until(lambda: browser.find_element("h2").text == "Evidence", timeout=PATIENCE)
     assert drawn(browser, "evidence-costates")
+    assert browser.get_logs() == []
+
+
+def test_choosing_a_solve_redraws_the_page_and_keeps_it_in_the_url(browser, seeded):
+    ids = seeded[1]
+    open_page(browser, f"/evidence?runs={ids['demo-solve']}")
+    browser.wait_for_element("#evidence-no-costates", timeout=PATIENCE)
+    browser.find_element("#evidence-run").click()
+    browser.find_element("input.dash-dropdown-search").send_keys("hager")
+    option = "//*[contains(@class, 'dash-dropdown-option')][contains(normalize-space(), 'hager')]"
+    wait_until(lambda: browser.driver.find_elements(By.XPATH, option))
+    browser.driver.find_element(By.XPATH, option).click()
+    (costate,) = drawn(browser, "evidence-costates")
+    assert costate["y"] == load(seeded[0], ids["solve"]).trajectories["main"]["costate_x"].tolist()
+    search = f"?runs={ids['solve']}"
+    wait_until(lambda: browser.driver.execute_script("return location.search") == search)
     assert browser.get_logs() == []
