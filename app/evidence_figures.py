@@ -335,8 +335,8 @@ def mesh_history(record) -> list[dict]:
 
 
 def convergence_figure(record) -> go.Figure | None:
-    """Objective (upper row) and the error estimate (lower row, log) against the total nodes
-    of each mesh pass (log axis)."""
+    """Objective (upper row) and the error estimate (lower row, log axis) against the total
+    nodes of each mesh pass; the hover text gives the pass, its segments and 10 digits."""
     passes = mesh_history(record)
     if not passes:
         return None
@@ -350,15 +350,14 @@ def convergence_figure(record) -> go.Figure | None:
             "x": nodes,
             "y": [item[key] for item in passes],
             "text": label,
+            "hovertemplate": "%{text}<br>%{x} nodes: %{y:.10g}",
             "name": name,
             **_axis(row),
         }
         for row, (key, name) in enumerate(rows, start=1)
     ]
     layout = stacked_axes(["objective J [case units]", "max_error [relative]"], gap=0.06)
-    layout["yaxis2"]["type"] = "log"
-    for axis in ("xaxis", "xaxis2"):
-        layout[axis]["type"] = "log"
+    layout["yaxis2"].update(type="log", exponentformat="power")
     layout["xaxis2"]["title"] = "total nodes of the mesh pass"
     layout.update(
         height=460, title={"text": "Mesh convergence: one point per refinement pass"}, **LAYOUT

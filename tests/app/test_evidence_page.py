@@ -191,7 +191,7 @@ def test_the_convergence_plot_is_the_stored_mesh_history(solves):
     assert list(objective.y) == [p["objective"] for p in passes]
     assert list(error.y) == [p["max_error"] for p in passes]
     layout = evidence.convergence_figure(record).layout
-    assert (layout.xaxis.type, layout.xaxis2.type, layout.yaxis2.type) == ("log",) * 3
+    assert layout.yaxis2.type == "log"
 
 
 def test_a_solve_without_costates_draws_none_of_them(solves):
