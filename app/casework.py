@@ -1,4 +1,5 @@
-"""Case files for the dashboard: the catalogue, the editable fields and server-side validation.
+"""Case files for the dashboard: the catalogue, the editable fields (each with its schema unit,
+help and choices, :mod:`app.case_schema`), server-side validation and the case as TOML.
 
 Validation goes through the CLI's front door (:func:`workbench.spinweb.case.load_case`), in a
 child process within a time and memory budget (:mod:`app.validation`), refusing a case that

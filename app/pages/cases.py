@@ -36,8 +36,9 @@ def _stored_options() -> list[dict[str, str]]:
     latest = frame.drop_duplicates("case_name").head(50)
     return [
         {
-            "label": f"stored: {row.case_name} ({row.kind} {row.run_id[:8]})",
+            "label": f"stored: {row.case_name} (its latest {row.kind} run)",
             "value": f"{STORED_PREFIX}{row.run_id}",
+            "title": f"the case of run {row.run_id}",
         }
         for row in latest.itertuples()
     ]
