@@ -126,6 +126,7 @@ METRIC_SUFFIX_UNITS = (
     ("omega_min", "rad/s"),
     ("omega_final", "rad/s"),
     ("hub_reversal", "-"),
+    ("tension_min", "N"),
 )
 
 

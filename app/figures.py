@@ -130,9 +130,10 @@ OPTIMAL_LINE = {"color": "black", "dash": "dash"}
 
 
 def _optimal_key(frame: pd.DataFrame) -> int:
-    """Identity of an optimal solution (its t and ω samples, in any row order), so that copies
-    draw once: a solve's phases are the optimal history of a law fitted or designed to it."""
-    samples = frame[[name for name in ("t", "omega") if name in frame]]
+    """Identity of an optimal solution (its distinct t and ω samples, in any row order), so
+    that copies draw once: a solve's phases (their junction sample twice) are the optimal
+    history of a law fitted or designed to it (the junction once)."""
+    samples = frame[[name for name in ("t", "omega") if name in frame]].drop_duplicates()
     return int(pd.util.hash_pandas_object(samples, index=False).sum())
 
 

@@ -6,6 +6,7 @@ back, figure file names and the URL state of the top-bar links."""
 from __future__ import annotations
 
 import base64
+import copy
 import io
 import zipfile
 
@@ -162,3 +163,10 @@ def test_the_optimal_solution_is_drawn_once_and_not_beside_its_solve(records):
     beside = overlay_histories([solve, design])
     assert [h for h in beside if h["line"] == OPTIMAL_LINE] == []
     assert len(beside) == len(solve.trajectories) + 1  # two phases and the closed loop
+    # a real solve stores its junction sample in both phases; the law's optimal history once
+    optimal_frame = design.trajectories["optimal"]
+    half = len(optimal_frame) // 2
+    joined = copy.deepcopy(solve)
+    joined.trajectories = {"coil-off": optimal_frame[: half + 1], "straight": optimal_frame[half:]}
+    beside = overlay_histories([joined, design])
+    assert [h for h in beside if h["line"] == OPTIMAL_LINE] == []
