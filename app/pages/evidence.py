@@ -70,8 +70,9 @@ def hamiltonian_explanation(record) -> str:
         "least accurate: a local spike of H at the corner is a discretisation effect that shrinks "
         "as the mesh refines around it, not a failure of the optimality conditions. Read H as "
         "constant when the variation is of the order of the mesh's error estimate max_error"
-        f"{against} or below; a spread of 1e-2 or more, or one spread along the whole phase, "
-        "says the costates or the solve are not to be trusted."
+        f"{against} or below, or when what exceeds it is a local spike at a corner (dashed on "
+        "the plot); a spread of 1e-2 or more along the whole phase says the costates or the "
+        "solve are not to be trusted."
     )
 
 
