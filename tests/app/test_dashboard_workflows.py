@@ -235,6 +235,9 @@ def test_export_downloads_the_fitted_parameters(browser, seeded, fmt):
 
 def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seeded):
     url, _ = seeded
+    store = open_store(url)
+    solves_before = store.count(kind="solve", case="web-case1")  # the main workflow stores one
+    store.close()
     open_page(browser, "/")
     choose_case(browser, "cases/web-case1.toml")
     browser.wait_for_contains_text("#case-status", "web-case1 (web-ocp) is valid", timeout=PATIENCE)
@@ -258,7 +261,7 @@ def test_a_running_job_shows_progress_and_cancels_without_storing(browser, seede
     assert "/run" in browser.driver.current_url
     store = open_store(url)
     time.sleep(1.0)
-    assert store.count(kind="solve", case="web-case1") == 0
+    assert store.count(kind="solve", case="web-case1") == solves_before
     store.close()
     assert browser.get_logs() == []
 
