@@ -41,14 +41,28 @@ SOURCE = "case"
 #: at their default (bounds and cost weights of the web problems).
 SCHEMA_EXTRAS = ("parameters", "ocp")
 
-#: Kind of case -> the run kinds that fit it (first one is the default).
+#: Kind of case -> the run kinds that fit it (first one is the default).  Robust samples an
+#: MK-family law on the hub-coiled model, so a spool case has none.
 RUN_KINDS_FOR = {
     "web-ocp": ("solve", "fit", "design", "robust"),
-    "spool-ocp": ("solve", "fit", "robust"),
+    "spool-ocp": ("solve", "fit", "design"),
     "ocp": ("solve",),
     "fe": ("fe", "simulate"),
     "physics": ("simulate", "robust"),
 }
+#: A physics case of the spool-coiled model: simulated, or its run is the reference that the
+#: spool law is fitted or designed to (the fit and design jobs' spool physics case).
+SPOOL_PHYSICS_KINDS = ("simulate", "fit", "design")
+
+
+def run_kinds(current: dict[str, Any] | None) -> tuple[str, ...]:
+    """The kinds of run the session's current case fits (none without a case)."""
+    if not current:
+        return ()
+    model = (current.get("data") or {}).get("model") or {}
+    if current.get("kind") == "physics" and model.get("kind") == "spool-coiled":
+        return SPOOL_PHYSICS_KINDS
+    return RUN_KINDS_FOR.get(current.get("kind"), ())
 
 
 def case_kind(data: dict[str, Any]) -> str:

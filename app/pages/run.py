@@ -1,6 +1,6 @@
 """Run: launch a job on the current case with the shared launcher (:mod:`app.launch`: a
 background callback with progress, cancel and a status line); only the kinds of run the case
-fits are offered (:data:`app.casework.RUN_KINDS_FOR`), and the chosen kind's options are form
+fits are offered (:func:`app.casework.run_kinds`), and the chosen kind's options are form
 fields with their defaults (:mod:`app.job_forms`), an "Advanced (JSON)" box overriding them.
 
 ``/run?solve=ID`` is "fit or design a law to this solve": the stored solve's case becomes the
@@ -14,7 +14,7 @@ from dash import ALL, Input, Output, State, callback, dcc, html, no_update
 
 from workbench.errors import InputError
 
-from ..casework import RUN_KINDS_FOR, validate_case
+from ..casework import run_kinds, validate_case
 from ..job_forms import FIELD, job_options, options_form
 from ..launch import launch_controls, register_launcher
 from ..store_access import get_store
@@ -86,11 +86,6 @@ def options_hint(kind: str | None) -> str:
     return f"{kind} options, their defaults shown:"
 
 
-def kinds_for(current: dict | None) -> tuple[str, ...]:
-    """The kinds of run the current case fits (none without a case)."""
-    return RUN_KINDS_FOR.get(current.get("kind"), ()) if current else ()
-
-
 @callback(
     Output("run-case", "children"),
     Output("run-kind", "options"),
@@ -104,7 +99,7 @@ def show_case(current, kind, solve):
     else its first kind (on ``?solve=``, nothing changes until the solve's case is current)."""
     if solve and (current or {}).get("label") != solve_label(solve):
         return f"Opening the case of solve {solve[:8]}…", no_update, no_update
-    kinds = kinds_for(current)
+    kinds = run_kinds(current)
     if not current:
         return "No current case: choose one on the Cases page.", [], None
     state = "valid" if current.get("valid") else f"invalid: {current.get('message')}"
@@ -146,7 +141,7 @@ def run_request(
 ) -> tuple[str, dict]:
     """The Run page's job: the chosen kind (one the case fits) with the fields' options and
     the advanced box's keys over them."""
-    kinds = kinds_for(current)
+    kinds = run_kinds(current)
     if kind not in kinds:
         fits = ", ".join(kinds) or "none"
         raise InputError("kind", f"a {kind} run does not fit this case", f"choose one of {fits}")

@@ -147,3 +147,29 @@ def test_a_written_web_cost_is_shown_as_written():
     assert Code(data["ocp"]["lagrange"]) in pieces
     assert "omega_f" in data["ocp"]["lagrange"]
     assert r"J = \int_0^{t_f} M^2\,dt" not in [p.tex for p in pieces if isinstance(p, Math)]
+
+
+def _current(data: dict) -> dict:
+    return {"kind": casework.case_kind(data), "data": data}
+
+
+@pytest.mark.parametrize("case_file", ["cases/spool-case.toml", "spool physics"])
+def test_a_spool_case_is_not_offered_robust_which_rejects_it_with_every_law(case_file):
+    """Robust samples MK-family laws on the hub-coiled model: on either spool case the job
+    refuses every law it offers, so the Run page leaves robust out and offers fit and design."""
+    from dashboard_seed import SPOOL_CASE
+
+    from workbench.jobs import job_module, run_job
+
+    data = SPOOL_CASE if case_file == "spool physics" else casework.read_catalogue_case(case_file)
+    kinds = casework.run_kinds(_current(data))
+    assert "robust" not in kinds and {"fit", "design"} <= set(kinds)
+    for law in job_module("robust").option_choices()["law"]:
+        record = run_job("robust", data, {"law": law, "samples": 2}, source="case")
+        assert record.status == "invalid", (law, record.message)
+
+
+def test_a_hub_coiled_physics_case_is_offered_simulate_and_robust():
+    kinds = casework.run_kinds(_current(casework.read_catalogue_case("cases/web-mk.toml")))
+    assert kinds == ("simulate", "robust")
+    assert casework.run_kinds(None) == ()

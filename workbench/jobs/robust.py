@@ -108,6 +108,10 @@ def _law_and_reference(
     chosen = family(key)
     if chosen.model != "hub-coiled":
         raise InputError("--law", f"robustness runs cover the hub-coiled laws, not {key!r}")
+    if (case.get("model") or {}).get("kind") == "spool-coiled":  # refused before any solve
+        raise InputError(
+            "case", "robustness runs cover hub-coiled webs, not a spool case", "choose a web case"
+        )
     if settings["fit_run_id"]:
         return _from_fit_record(settings["fit_run_id"], store_url, key)
     parameters = parameters_of_case(case)
