@@ -16,8 +16,8 @@ import pandas as pd
 
 from workbench.spinweb.design.families import UNITS as LAW_UNITS
 
-from .figures import OPTIMAL, QUANTITIES, column, label_of, series_of
-from .labels import distinct
+from .figures import OPTIMAL, QUANTITIES, column, series_of
+from .labels import distinct, run_label
 from .verdicts import verdict_of
 
 MIN_RUNS, MAX_RUNS = 2, 6
@@ -51,10 +51,10 @@ def compatibility_problem(records: Sequence) -> str | None:
     for record in records:
         if record.kind not in allowed:
             why = "FE runs compare with fe and simulate runs only" if has_fe else "not comparable"
-            return f"{label_of(record)} is a {record.kind} run: {why}"
+            return f"{run_label(record)} is a {record.kind} run: {why}"
         if model_of(record) != model_of(first):
             return (
-                f"{label_of(record)} is of model {model_of(record)}, {label_of(first)} of "
+                f"{run_label(record)} is of model {model_of(record)}, {run_label(first)} of "
                 f"{model_of(first)}: compare runs of one model"
             )
     return None
@@ -158,7 +158,7 @@ def _cell(value: Any) -> Any:
 
 def column_labels(records: Sequence) -> list[str]:
     """Each run's label as a table column title (repeats numbered: :func:`app.labels.distinct`)."""
-    return distinct([label_of(record) for record in records])
+    return distinct([run_label(record) for record in records])
 
 
 def comparison_rows(records: Sequence, labels: Sequence[str]) -> list[dict[str, Any]]:

@@ -14,7 +14,8 @@ from dash import Input, Output, State, callback, dcc, html, no_update
 
 from workbench.errors import InputError
 
-from .figures import file_stem, label_of, series_of, short_id
+from .figures import file_stem, series_of, short_id
+from .labels import run_label
 from .records import load_records
 
 
@@ -36,7 +37,7 @@ def trajectories_csv(record) -> str:
 def trajectory_file_name(record) -> str:
     """The run's label and short id: "web-case1-mk-power-design-a40f8a46-trajectories.csv"
     (the id keeps runs of one label apart in a zip)."""
-    return f"{file_stem(label_of(record))}-{short_id(record)}-trajectories.csv"
+    return f"{file_stem(run_label(record))}-{short_id(record)}-trajectories.csv"
 
 
 def trajectories_download(records: Sequence) -> dict:

@@ -18,7 +18,8 @@ import plotly.graph_objects as go
 
 from workbench.ps.solution import hamiltonian_spread
 
-from .figures import COLORS, LAYOUT, axis_title, label_of, series_of, stacked_axes
+from .figures import COLORS, LAYOUT, axis_title, series_of, stacked_axes
+from .labels import run_label
 
 #: A control within this fraction of its bound range (or of the bound's size where the other
 #: bound is infinite) sits on the bound.
@@ -95,7 +96,7 @@ def costate_figure(record) -> go.Figure | None:
         **stacked_axes([f"λ_{state}" for state in states], gap=0.06),
         "shapes": _boundary_shapes(record),
         "height": max(340, 240 * len(states)),
-        "title": {"text": f"Costates of {label_of(record)} (dotted: phase boundary)"},
+        "title": {"text": f"Costates of {run_label(record)} (dotted: phase boundary)"},
         **LAYOUT,
     }
     return go.Figure({"data": traces, "layout": layout})

@@ -17,9 +17,7 @@ import plotly.graph_objects as go
 import plotly.io as pio
 from plotly.colors import qualitative
 
-from .labels import distinct
-from .labels import run_label as label_of
-from .labels import run_title as title_of  # noqa: F401 (also app.law_views)
+from .labels import distinct, run_label, run_title
 from .requirement_lines import requirement_traces
 
 #: Quantity -> (column names it may have, axis title with unit).
@@ -59,7 +57,7 @@ def graph_config(name: str) -> dict:
 def figure_name(what: str, records: Sequence) -> str:
     """A figure's file name: the view, then the runs' case and title ("compare_web-case1_
     mk-power-designed-for-effort_..."; at most three runs named, then "and-N-more")."""
-    named = [f"{record.case_name}-{title_of(record)}" for record in records[:3]]
+    named = [f"{record.case_name}-{run_title(record)}" for record in records[:3]]
     more = [f"and-{len(records) - 3}-more"] if len(records) > 3 else []
     return "_".join(file_stem(part) for part in [what, *named, *more])
 
@@ -149,7 +147,7 @@ def overlay_histories(records: Sequence) -> list[dict]:
     where it is a solve among the runs)."""
     dashes = ("solid", "dash", "dot", "dashdot")
     histories, seen = [], _drawn_solves(records)
-    labels = distinct([label_of(record) for record in records])
+    labels = distinct([run_label(record) for record in records])
     for index, record in enumerate(records):
         color = COLORS[index % len(COLORS)]
         own = [(name, frame) for name, frame in series_of(record) if name != OPTIMAL]
@@ -298,7 +296,7 @@ def hamiltonian_figure(record) -> go.Figure:
         if "hamiltonian" in frame:
             fig.add_scatter(x=frame["t"], y=frame["hamiltonian"], mode="lines+markers", name=name)
     fig.update_layout(
-        title=f"Hamiltonian of {label_of(record)}",
+        title=f"Hamiltonian of {run_label(record)}",
         xaxis_title="t [s]",
         yaxis_title="H [cost per second, case units]",
         height=320,

@@ -16,11 +16,10 @@ from .figures import (
     column,
     figure_name,
     graph_config,
-    label_of,
     overlay_figure,
     short_id,
-    title_of,
 )
+from .labels import run_label, run_title
 from .layout import table
 from .verdicts import badge, verdict_rows
 
@@ -57,7 +56,7 @@ def law_panel(record) -> html.Div:
     judged = [html.H4("Verdicts"), table(verdicts, f"verdicts-{record.run_id}")]
     return html.Div(
         [
-            html.H3([f"{label_of(record)} ", badge(record)]),
+            html.H3([f"{run_label(record)} ", badge(record)]),
             html.P(f"{record.case_name} · {record.status}: {record.message}", className="muted"),
             *(judged if verdicts else []),
             html.Div(
@@ -79,7 +78,7 @@ def _law_rows(records) -> list[dict[str, Any]]:
     """One row per law: its name, run, case, verdict and the design measures it has."""
     rows = []
     for record in records:
-        row = {"law": title_of(record), "run": short_id(record), "case": record.case_name}
+        row = {"law": run_title(record), "run": short_id(record), "case": record.case_name}
         for name in ("effort_ratio", "closeness", "fit_error"):
             if name in record.metrics:
                 row[name] = record.metrics[name]
@@ -97,7 +96,7 @@ def front_frame(records) -> pd.DataFrame:
         if frame is None and record.payload.get("front"):
             frame = pd.DataFrame(record.payload["front"])
         if frame is not None and not frame.empty:
-            frames.append(frame.assign(law=label_of(record)))
+            frames.append(frame.assign(law=run_label(record)))
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 

@@ -27,11 +27,10 @@ from ..figures import (
     LAYOUT,
     figure_name,
     graph_config,
-    label_of,
     overlay_figure,
     stacked_axes,
 )
-from ..labels import distinct
+from ..labels import distinct, run_label
 from ..layout import URL, run_picker, runs_search, split_ids, table
 from ..records import load_records
 from ..verdicts import badge
@@ -81,7 +80,7 @@ def difference_figure(reference, records, name: str) -> dcc.Graph | None:
     rows = [q for q in DIFFERENCE_QUANTITIES if any(q in frame for _, _, frame in frames)]
     if not rows:
         return None
-    labels = distinct([label_of(record) for record in records])
+    labels = distinct([run_label(record) for record in records])
     traces = []
     for index, record, frame in frames:
         for row, quantity in enumerate(rows, start=1):
@@ -103,7 +102,7 @@ def difference_figure(reference, records, name: str) -> dcc.Graph | None:
                 )
     layout = {
         **stacked_axes([difference_title(quantity) for quantity in rows]),
-        "title": {"text": f"Difference from {label_of(reference)} (on its time grid)"},
+        "title": {"text": f"Difference from {run_label(reference)} (on its time grid)"},
         "height": max(320, 210 * len(rows)),
         "legend": {"orientation": "h", "y": -0.08},
         **LAYOUT,
@@ -114,7 +113,10 @@ def difference_figure(reference, records, name: str) -> dcc.Graph | None:
 
 def _verdict_line(records) -> html.Div:
     """Each run's label with its verdict badge."""
-    items = [html.Span([f"{label_of(r)} ", badge(r)], className="compare-verdict") for r in records]
+    items = [
+        html.Span([f"{run_label(record)} ", badge(record)], className="compare-verdict")
+        for record in records
+    ]
     return html.Div(items, className="row panel", id="compare-verdicts")
 
 
@@ -127,7 +129,7 @@ def comparison_view(run_ids, reference_id):
         records = load_records(run_ids)
     except InputError as error:
         return [], None, html.P(str(error), className="status-bad", id="compare-message")
-    labels = distinct([label_of(record) for record in records])
+    labels = distinct([run_label(record) for record in records])
     options = [
         {"label": label, "value": r.run_id} for label, r in zip(labels, records, strict=True)
     ]

@@ -11,7 +11,8 @@ from dash import Input, Output, callback, dcc, html
 from workbench.errors import InputError
 
 from .. import evidence_figures as evidence
-from ..figures import figure_name, graph_config, label_of
+from ..figures import figure_name, graph_config
+from ..labels import run_label
 from ..layout import keep_choice_in_url, notice, run_picker, split_ids, table
 from ..records import load_record
 
@@ -80,7 +81,7 @@ def _costate_parts(record) -> list:
     if not evidence.has_costates(record):
         return [
             _note(
-                f"{label_of(record)} stores no costates (its solver gave no multipliers, or it "
+                f"{run_label(record)} stores no costates (its solver gave no multipliers, or it "
                 "is not an OCP solution), so costates, the Hamiltonian and the switching "
                 "function cannot be shown.",
                 "evidence-no-costates",
@@ -152,7 +153,7 @@ def evidence_content(run_id: str | None) -> list:
     if record.kind != "solve":
         return [
             html.Span(
-                f"{label_of(record)} is a {record.kind} run: optimality evidence exists for "
+                f"{run_label(record)} is a {record.kind} run: optimality evidence exists for "
                 "solves only; choose a solve above.",
                 className="status-bad",
                 id="evidence-message",

@@ -17,7 +17,8 @@ from workbench.errors import InputError
 
 from ..design_action import design_panel
 from ..downloads import register_trajectory_download, trajectory_download_controls
-from ..figures import LAYOUT, figure_name, graph_config, label_of
+from ..figures import LAYOUT, figure_name, graph_config
+from ..labels import run_label
 from ..law_views import JUDGED_KINDS, law_panel, laws_comparison
 from ..layout import keep_choice_in_url, notice, run_picker, split_ids
 from ..records import load_records
@@ -75,7 +76,7 @@ def margin_figure(axis: str, record) -> go.Figure | None:
         y=frame["success_rate"],
         error_y=error,
         mode="lines+markers",
-        name=label_of(record),
+        name=run_label(record),
     )
     fig.update_layout(
         title=f"Success versus {axis} (bars: 95 % interval)",
@@ -109,7 +110,7 @@ def _robust_panel(record) -> html.Div:
         headline += f"; design aid: {design['message']}"
     return html.Div(
         [
-            html.H3(f"Robustness of law {payload.get('law', '?')} · {label_of(record)}"),
+            html.H3(f"Robustness of law {payload.get('law', '?')} · {run_label(record)}"),
             html.P(headline, className="robust-rate"),
             html.P(f"{record.status}: {record.message}", className="muted"),
             html.Div(graphs, className="row"),
@@ -132,7 +133,7 @@ def laws_content(run_ids):
         elif record.kind == "robust":
             panels.append(_robust_panel(record))
         else:
-            panels.append(html.P(f"{label_of(record)} is a {record.kind} run, not a law"))
+            panels.append(html.P(f"{run_label(record)} is a {record.kind} run, not a law"))
     return panels or notice(empty_text())
 
 

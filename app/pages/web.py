@@ -19,7 +19,8 @@ from workbench.errors import InputError
 from ..cache import get_cache
 from ..deployment import deployment_animation, stored_animation
 from ..downloads import register_trajectory_download, trajectory_download_controls
-from ..figures import figure_name, graph_config, label_of, overlay_figure, series_of
+from ..figures import figure_name, graph_config, overlay_figure, series_of
+from ..labels import run_label
 from ..layout import NOTHING_TO_DRAW, keep_choice_in_url, notice, run_picker, split_ids
 from ..records import load_record
 from ..store_access import fresh_store
@@ -108,10 +109,10 @@ def web_content(run_id: str | None):
         record = load_record(run_id)
     except InputError as error:
         return notice(str(error), "web-notice"), "", None, None
-    message = f"{label_of(record)}: {record.status} ({record.message})"
+    message = f"{run_label(record)}: {record.status} ({record.message})"
     omega = _omega_part(record)
     if record.kind != "fe":
-        text = f"no animation: {label_of(record)} is a {record.kind} run; choose an FE run"
+        text = f"no animation: {run_label(record)} is a {record.kind} run; choose an FE run"
         return omega, message, notice(text, "web-animation-notice"), None
     stored = stored_animation(record)
     if stored is not None:

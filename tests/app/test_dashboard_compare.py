@@ -19,7 +19,8 @@ from test_dashboard_workflows import figure_data, open_page, wait_until
 
 from app.compare_data import MISSING, column_labels, difference_frame
 from app.downloads import trajectory_file_name
-from app.figures import figure_name, label_of
+from app.figures import figure_name
+from app.labels import run_label
 from app.layout import NO_RUNS, NOTHING_TO_DRAW
 from workbench.store import open_store
 
@@ -160,7 +161,7 @@ def test_a_shared_compare_url_reopens_the_view_in_a_fresh_browser(browser, seede
     browser.wait_for_element("#compare-table", timeout=PATIENCE)
     # choose the second run as the reference: the address follows
     browser.find_element("#compare-reference").click()
-    option = f"//*[contains(@class, 'dash-dropdown-option')][contains(., '{label_of(solve)}')]"
+    option = f"//*[contains(@class, 'dash-dropdown-option')][contains(., '{run_label(solve)}')]"
     wait_until(lambda: browser.driver.find_elements(By.XPATH, option))
     browser.driver.find_element(By.XPATH, option).click()
     wait_until(lambda: f"ref={ids['demo-solve']}" in browser.driver.current_url)
