@@ -122,9 +122,10 @@ def test_design_command_exits_1_on_fail_with_the_binding_in_json(tmp_path):
 
 
 def test_the_fe_correction_ends_with_an_fe_run_that_passes(optimum, designs):
-    """The modified MK-law designed on the analytical model ends about 7 % low on the FE web
-    (fe-arms.toml, run to t_f = 200 s); the secant on the analytical final rate raises its set
-    point until the FE web ends within 1 % of ω_f (measured: 0.879, 0.916, 0.945 rad/s)."""
+    """The modified MK-law designed on the analytical model ends about 9 % low on the FE web
+    (fe-arms.toml, run to t_f = 200 s); the secant on the analytical final rate moves its set
+    point until the FE web ends within 1 % of ω_f (measured: 0.861, 0.917, 0.903, 0.958, 0.970,
+    0.942 rad/s: the FE final rate is not monotone in the set point)."""
     from workbench.spinweb.design.fe_correction import correct_on_fe
 
     _, reference = optimum["web-case1"]

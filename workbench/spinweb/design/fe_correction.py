@@ -9,6 +9,9 @@ y = ω_f (the first step assumes slope 1, i.e. moves the target by the FE's shor
 redesign's band is a quarter of the case's, so that x lands near its target, and its ω_min is
 raised by the FE's extra dip below the analytical one (:func:`corrected_requirements`).  The
 redesign runs on the FE web again, until the FE run passes or ``max_runs`` FE runs are spent.
+The FE final rate is not monotone in x (the FE arms' swing is chaotic: web case 1's modified law
+on ``fe-arms.toml`` measured y = 0.861, 0.917, 0.903, 0.958, 0.970, 0.942 rad/s), so the secant
+is given :data:`MAX_FE_RUNS` runs.
 """
 
 from __future__ import annotations
@@ -180,12 +183,16 @@ def corrected_requirements(
     )
 
 
+#: FE runs the correction may spend (web case 1's modified law on fe-arms.toml passes in the 6th).
+MAX_FE_RUNS = 6
+
+
 def correct_on_fe(
     design: DesignResult,
     reference: ReferenceTrajectory,
     fe_case: str | Path | Mapping[str, Any],
     progress: Progress = None,
-    max_runs: int = 4,
+    max_runs: int = MAX_FE_RUNS,
 ) -> FECorrection:
     """Check ``design`` (made on ``reference``) on the FE web of ``fe_case`` and correct it
     there (module doc)."""
