@@ -12,7 +12,7 @@ import tomllib
 from pathlib import Path
 
 from workbench.jobs import run_job
-from workbench.store import RunRecord
+from workbench.store import RunRecord, open_store
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 CASES, BENCHMARKS = PROBLEMS / "cases", PROBLEMS / "benchmarks"
@@ -153,3 +153,12 @@ def seed_store(url: str, filler_runs: int = 1000) -> dict[str, str]:
     ids["demo-solve"] = store.save(stand_in_solve_record())
     store.close()
     return ids
+
+
+def load_run(url: str, run_id: str) -> RunRecord:
+    """The run ``run_id`` as stored in the store at ``url`` (opened and closed here)."""
+    store = open_store(url)
+    try:
+        return store.load(run_id)
+    finally:
+        store.close()

@@ -6,8 +6,9 @@ that is no solve say so in words; the Trajectories page links a solve to its evi
 from __future__ import annotations
 
 from conftest import PATIENCE, screenshot
+from dashboard_seed import load_run
 from selenium.webdriver.common.by import By
-from test_dashboard_laws import load, shown, table_cells
+from test_dashboard_laws import shown, table_cells
 from test_dashboard_workflows import figure_data, open_page, wait_until
 
 GRAPHS = (
@@ -29,7 +30,7 @@ def graph_count(duo) -> int:
 
 def test_the_seeded_solve_shows_its_evidence_from_the_store(browser, seeded):
     url, ids = seeded
-    record = load(url, ids["solve"])
+    record = load_run(url, ids["solve"])
     frame = record.trajectories["main"]
     summary = record.payload["summary"]
     open_page(browser, f"/evidence?runs={ids['solve']}")
@@ -104,7 +105,8 @@ def test_choosing_a_solve_redraws_the_page_and_keeps_it_in_the_url(browser, seed
     wait_until(lambda: browser.driver.find_elements(By.XPATH, option))
     browser.driver.find_element(By.XPATH, option).click()
     (costate,) = drawn(browser, "evidence-costates")
-    assert costate["y"] == load(seeded[0], ids["solve"]).trajectories["main"]["costate_x"].tolist()
+    stored = load_run(seeded[0], ids["solve"]).trajectories["main"]
+    assert costate["y"] == stored["costate_x"].tolist()
     search = f"?runs={ids['solve']}"
     wait_until(lambda: browser.driver.execute_script("return location.search") == search)
     assert browser.get_logs() == []

@@ -9,6 +9,7 @@ from __future__ import annotations
 import re
 
 from conftest import PATIENCE, screenshot
+from dashboard_seed import load_run
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 from test_dashboard_workflows import (
@@ -42,14 +43,6 @@ FORM_ROWS = """
 """
 
 
-def _load(url: str, run_id: str):
-    store = open_store(url)
-    try:
-        return store.load(run_id)
-    finally:
-        store.close()
-
-
 def _open_case1(duo) -> None:
     open_page(duo, "/")
     choose_case(duo, CASE1)
@@ -81,12 +74,12 @@ def test_legends_of_trajectories_and_laws_never_show_a_run_id(browser, seeded):
     names = {trace["name"] for trace in traces}
     assert not [name for name in names if RUN_ID.search(name)]
     for run_id in runs:
-        assert any(name.startswith(run_label(_load(url, run_id))) for name in names)
+        assert any(name.startswith(run_label(load_run(url, run_id))) for name in names)
     open_page(browser, f"/laws?runs={ids['fit']},{ids['design']}")
     traces = wait_until(lambda: figure_data(browser, "laws-figure"), timeout=PATIENCE)
     names = {trace["name"] for trace in traces}
     assert names and not [name for name in names if RUN_ID.search(name)]
-    assert f"{run_label(_load(url, ids['design']))} · closed_loop" in names
+    assert f"{run_label(load_run(url, ids['design']))} · closed_loop" in names
     assert browser.get_logs() == []
 
 
@@ -94,7 +87,7 @@ def test_runs_grid_shows_label_law_and_verdict_with_the_run_id_as_detail(browser
     url, ids = seeded
     open_page(browser, "/runs")
     for name in ("design", "fit", "yoyo"):
-        record = _load(url, ids[name])
+        record = load_run(url, ids[name])
         row = f'#runs-grid .ag-row[row-id="{ids[name]}"]'
         browser.wait_for_element(f'{row} [col-id="label"]', timeout=PATIENCE)
         cells = {
@@ -111,7 +104,7 @@ def test_runs_grid_shows_label_law_and_verdict_with_the_run_id_as_detail(browser
     design_verdict = browser.find_element(
         f'#runs-grid .ag-row[row-id="{ids["design"]}"] [col-id="verdict"]'
     ).text
-    assert design_verdict.startswith(_load(url, ids["design"]).payload["verdict"] + " · ")
+    assert design_verdict.startswith(load_run(url, ids["design"]).payload["verdict"] + " · ")
     headers = browser.driver.execute_script(
         "return [...document.querySelectorAll('#runs-grid .ag-header-cell[col-id]')]"
         ".map((cell) => cell.getAttribute('col-id'))"

@@ -9,25 +9,16 @@ import copy
 
 import pytest
 from conftest import PATIENCE, screenshot
-from dashboard_seed import DESIGN_DEMO
+from dashboard_seed import DESIGN_DEMO, load_run
 from selenium.webdriver.common.by import By
 from test_dashboard_workflows import choose_case, figure_data, open_page, wait_until
 
 from app.figures import OPTIMAL_LINE, overlay_figure
 from app.law_views import front_frame, laws_comparison
 from app.verdicts import NOT_JUDGED, verdict_rows
-from workbench.store import open_store
 
 #: The verdict table's columns, in order (app.verdicts.verdict_rows).
 COLUMNS = ["requirement", "description", "value", "limit", "margin", "unit", "pass"]
-
-
-def load(url: str, run_id: str):
-    store = open_store(url)
-    try:
-        return store.load(run_id)
-    finally:
-        store.close()
 
 
 def shown(value) -> str:
@@ -55,7 +46,7 @@ def limit_trace(traces: list[dict], name: str) -> dict:
 
 def test_design_run_shows_its_badge_verdicts_law_name_optimum_and_limits(browser, seeded):
     url, ids = seeded
-    design, fit = load(url, ids["design"]), load(url, ids["fit"])
+    design, fit = load_run(url, ids["design"]), load_run(url, ids["fit"])
     open_page(browser, f"/laws?runs={ids['fit']},{ids['design']}")
     browser.wait_for_element("#laws-figure g.trace", timeout=PATIENCE)
     badge = browser.find_element(".design-panel .badge").text
@@ -102,7 +93,7 @@ def test_design_run_shows_its_badge_verdicts_law_name_optimum_and_limits(browser
 
 def test_optimum_is_drawn_once_for_every_law_fitted_to_it(seeded):
     url, ids = seeded
-    design = load(url, ids["design"])
+    design = load_run(url, ids["design"])
     other = copy.deepcopy(design)
     other.run_id, other.payload["law"] = "f" * 32, "mk-power"
     figure = overlay_figure([design, other], ("omega", "torque"), limits=True)
@@ -132,7 +123,7 @@ def components(component):
 def test_a_design_front_is_drawn_from_its_payload_rows(seeded):
     """Layout only: the front's rows here are made up (a real front is eleven designs)."""
     url, ids = seeded
-    design = copy.deepcopy(load(url, ids["design"]))
+    design = copy.deepcopy(load_run(url, ids["design"]))
     design.trajectories.pop("front", None)
     levels = [-0.03, 0.0, 0.03]
     design.payload["front"] = [
@@ -158,7 +149,7 @@ def test_a_design_front_is_drawn_from_its_payload_rows(seeded):
 
 def test_verdict_rows_are_empty_for_a_run_stored_before_verdicts(seeded):
     url, ids = seeded
-    design = copy.deepcopy(load(url, ids["design"]))
+    design = copy.deepcopy(load_run(url, ids["design"]))
     del design.payload["verdicts"]
     assert verdict_rows(design) == []
 
@@ -181,7 +172,7 @@ def test_design_to_this_case_runs_a_design_and_opens_it(browser, seeded):
     wait_until(lambda: launch.get_attribute("disabled"), timeout=PATIENCE)
     wait_until(lambda: "/laws?runs=" in browser.driver.current_url, timeout=180)
     run_id = browser.driver.current_url.split("runs=")[1]
-    record = load(url, run_id)
+    record = load_run(url, run_id)
     assert record.kind == "design" and record.case_name == DESIGN_DEMO
     assert record.options["law"] == "mk-modified"
     assert record.options["solve_run_id"] == ids["demo-solve"]  # the stored solve, no re-solve

@@ -5,22 +5,13 @@ states (a failed job stays on the page with a link to its stored run)."""
 from __future__ import annotations
 
 from conftest import PATIENCE, screenshot
-from dashboard_seed import DESIGN_DEMO
+from dashboard_seed import DESIGN_DEMO, load_run
 from selenium.webdriver.common.by import By
 from test_dashboard_workflows import choose_case, open_page, set_text, wait_until
 
 from app.casework import RUN_KINDS_FOR
 from app.job_forms import option_fields
 from app.launch import STATES
-from workbench.store import open_store
-
-
-def load(url: str, run_id: str):
-    store = open_store(url)
-    try:
-        return store.load(run_id)
-    finally:
-        store.close()
 
 
 def open_case_on_run_page(duo, label: str, name: str) -> None:
@@ -125,7 +116,7 @@ def test_a_fit_to_a_stored_solve_is_stored_with_that_solve(browser, seeded):
     wait_until(lambda: shown_value(browser, "solve_run_id") == solve)
     browser.find_element("#run-launch").click()
     wait_until(lambda: "/laws?runs=" in browser.driver.current_url, timeout=300)
-    record = load(url, browser.driver.current_url.split("runs=")[1])
+    record = load_run(url, browser.driver.current_url.split("runs=")[1])
     assert record.kind == "fit" and record.case_name == DESIGN_DEMO
     assert record.options["solve_run_id"] == solve and record.parent == solve
     assert browser.get_logs() == []
@@ -163,7 +154,7 @@ def test_progress_of_the_solve_inside_a_fit_is_live(browser, seeded):
     assert states <= set(STATES) and "running" in states, seen
     assert any(text.startswith("running: fit: solve · mesh pass") for text in seen), seen
     assert len([text for text in seen if text.startswith("running")]) > 1, seen
-    record = load(url, browser.driver.current_url.split("runs=")[1])
+    record = load_run(url, browser.driver.current_url.split("runs=")[1])
     assert record.kind == "fit" and record.options == {"mode": "curve"}
     assert browser.get_logs() == []
 
@@ -180,7 +171,7 @@ def test_a_failed_job_stays_on_the_run_page_with_its_stored_run(browser, seeded)
     assert "/run" in browser.driver.current_url
     link = browser.driver.find_element(By.CSS_SELECTOR, "#run-status a")
     run_id = link.get_attribute("href").split("runs=")[1]
-    record = load(url, run_id)
+    record = load_run(url, run_id)
     assert record.kind == "solve" and record.status == "not_converged"
     assert record.options == {"max_seconds": 0.01}
     assert link.text == f"open the stored failed run {run_id[:8]}"

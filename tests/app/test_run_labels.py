@@ -10,6 +10,7 @@ import copy
 import re
 
 import pytest
+from dashboard_seed import load_run
 
 from app import casework
 from app.case_schema import SECTIONS, doc_of, schema_field
@@ -30,14 +31,6 @@ CASE1 = "cases/web-case1.toml"
 RUN_ID = re.compile(r"(?<![0-9a-z])[0-9a-f]{8}(?![0-9a-z])")
 
 
-def _load(url: str, run_id: str):
-    store = open_store(url)
-    try:
-        return store.load(run_id)
-    finally:
-        store.close()
-
-
 def _edited(**values: str) -> dict:
     data = casework.read_catalogue_case(CASE1)
     edits = {f"parameters/{name}/value": (text, False) for name, text in values.items()}
@@ -52,7 +45,7 @@ def _solve(case: dict) -> RunRecord:
 
 def test_seeded_fit_and_design_labels_name_their_law(seeded):
     url, ids = seeded
-    design, fit = _load(url, ids["design"]), _load(url, ids["fit"])
+    design, fit = load_run(url, ids["design"]), load_run(url, ids["fit"])
     assert run_label(design) == f"web-case1 · {design.payload['law']} design"
     assert run_label(fit) == f"spool-demo · {fit.payload['law']} fit"
     store = open_store(url)
@@ -89,7 +82,7 @@ def test_more_than_three_edits_are_counted():
 
 def test_no_legend_shows_a_run_id_and_repeats_are_numbered(seeded):
     url, ids = seeded
-    records = [_load(url, ids[name]) for name in ("design", "fit", "yoyo", "solve", "fe")]
+    records = [load_run(url, ids[name]) for name in ("design", "fit", "yoyo", "solve", "fe")]
     copy_of_design = copy.deepcopy(records[0])
     copy_of_design.run_id = "0123abcd" * 4
     names = [trace.name for trace in overlay_figure([*records, copy_of_design]).data]
