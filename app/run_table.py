@@ -25,8 +25,19 @@ METRICS = (
     "fit_error",
     "success_rate",
 )
-SORTABLE = ("created", "kind", "status", "case_name", "run_id")
-FILTERABLE = {"kind": "kind", "status": "status", "case_name": "case"}
+#: Columns the database sorts by (``Store.query``'s ``order_by``; a label sorts by its case,
+#: law and kind).
+SORTABLE = ("label", "law", "verdict", "created", "kind", "status", "case_name", "run_id")
+#: Grid column -> ``Store.query`` filter (exact values).
+FILTERABLE = {
+    "law": "law",
+    "verdict": "verdict",
+    "kind": "kind",
+    "status": "status",
+    "case_name": "case",
+}
+#: Requirements that are met or not (no distance to a limit): named only when they fail.
+GATES = ("reaches_final_time",)
 
 
 def _cell(value):
@@ -48,14 +59,16 @@ def _tightest(entry: Mapping) -> float:
 def verdict_text(verdict: str | None, verdicts: Mapping | None, status: str) -> str:
     """The badge word and the smallest margin: "pass · omega_min +0.0123 rad/s" ("not judged"
     without verdicts; the margin relative to each limit picks the tightest measured
-    requirement; a unit "1" is left out)."""
+    requirement, a met gate (``GATES``) left out; a unit "1" is left out)."""
     if not isinstance(verdicts, Mapping):
         return NOT_JUDGED
     word = verdict or status
     judged = {
         name: entry
         for name, entry in verdicts.items()
-        if isinstance(entry, Mapping) and entry.get("measured") is not False
+        if isinstance(entry, Mapping)
+        and entry.get("measured") is not False
+        and not (name in GATES and entry.get("pass"))
     }
     if not judged or min(map(_tightest, judged.values())) == math.inf:
         return word

@@ -173,6 +173,22 @@ def test_a_saved_case_is_listed_until_a_run_uses_it(tmp_path):
             {"torque_max": {"margin": -20.0, "limit": 100.0, "unit": "N m"}},
             "fail · torque_max -20 N m",
         ),
+        (  # a met gate (margin 0 by construction) is not the tightest margin
+            "pass",
+            {
+                "reaches_final_time": {"margin": 0.0, "limit": 200.0, "unit": "s", "pass": True},
+                "omega_min": {"margin": 0.01, "limit": 0.157, "unit": "rad/s", "pass": True},
+            },
+            "pass · omega_min +0.01 rad/s",
+        ),
+        (  # a failed gate is named
+            "fail",
+            {
+                "reaches_final_time": {"margin": -50.0, "limit": 200.0, "unit": "s", "pass": False},
+                "omega_min": {"margin": 0.01, "limit": 0.157, "unit": "rad/s", "pass": True},
+            },
+            "fail · reaches_final_time -50 s",
+        ),
     ],
 )
 def test_the_verdict_cell_is_the_badge_and_the_tightest_margin(verdict, verdicts, text):

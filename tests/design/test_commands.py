@@ -108,6 +108,9 @@ def test_robust_prints_success_rate_interval_and_margins(runner, tmp_path):
     assert summary["criteria"]["final_angle_tolerance"] == 0.01
     assert summary["criteria"]["omega_min"] == pytest.approx(np.pi / 20)
     assert "lower bound 0.000 < target 0.95" in summary["message"]
+    success = summary["verdicts"]["success_probability"]
+    assert success["pass"] is False and success["limit"] == 0.95
+    assert success["margin"] == pytest.approx(low - 0.95, abs=1e-15)
 
 
 def test_robust_exits_0_when_the_lower_bound_reaches_the_target(runner, tmp_path):
@@ -119,6 +122,8 @@ def test_robust_exits_0_when_the_lower_bound_reaches_the_target(runner, tmp_path
     assert summary["status"] == "pass" and summary["success_rate"] == 1.0
     assert summary["ci95"][0] == pytest.approx(6 / (6 + Z2), rel=1e-9)
     assert "lower bound 0.610 ≥ target 0.6" in summary["message"]
+    success = summary["verdicts"]["success_probability"]
+    assert success["pass"] is True and success["value"] == summary["ci95"][0]
 
 
 @pytest.mark.parametrize(

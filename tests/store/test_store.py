@@ -87,6 +87,34 @@ def test_query_filters_orders_and_pivots_metrics(any_store_url):
         store.query(order_by="nonsense")
 
 
+def test_query_sorts_and_filters_by_law_verdict_and_label(any_store_url):
+    """Law (payload, else options), verdict (payload, else status) and label (case, law, kind)
+    sort and filter in the database."""
+    store = open_store(any_store_url)
+    runs = {}
+    for name, case, payload, options in (
+        ("power-pass", "b", {"law": "mk-power", "verdict": "pass"}, {}),
+        ("mk-fail", "b", {"law": "mk", "verdict": "fail"}, {}),
+        ("modified-robust", "a", {"verdict": "pass"}, {"law": "mk-modified"}),
+        ("plain", "a", {}, {}),
+    ):
+        record = sample_record(case, len(runs))
+        record.payload, record.options = payload, {**record.options, **options}
+        runs[name] = store.save(record)
+    by_law = store.query(order_by="law", descending=False)
+    order = ("plain", "mk-fail", "modified-robust", "power-pass")  # "" < mk < mk-modified < ...
+    assert list(by_law.run_id) == [runs[name] for name in order]
+    by_verdict = store.query(order_by="verdict", descending=True)
+    assert list(by_verdict.run_id)[-1] == runs["mk-fail"]  # "pass" > "ok" > "fail"
+    assert list(by_verdict.run_id)[0] in (runs["power-pass"], runs["modified-robust"])
+    by_label = store.query(order_by="label", descending=False)
+    order = ("plain", "modified-robust", "mk-fail", "power-pass")  # case a before b, then law
+    assert list(by_label.run_id) == [runs[name] for name in order]
+    assert list(store.query(law="mk-modified").run_id) == [runs["modified-robust"]]
+    assert store.count(verdict="pass") == 2 and store.count(verdict="ok") == 1
+    assert store.count(case="case-b", verdict="fail") == 1 and store.count(law="none") == 0
+
+
 def test_find_key_returns_finished_runs_only(any_store_url):
     store = open_store(any_store_url)
     record = sample_record("k", 1)

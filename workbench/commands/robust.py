@@ -121,6 +121,7 @@ def robust_command(
         status=record.status,
         target=payload["target"],
         criteria=payload["criteria"],
+        verdicts=payload["verdicts"],
         design=payload["design"],
         message=record.message,
         run_id=record.run_id,

@@ -11,6 +11,7 @@ bound of the success rate is ≥ ``target`` (default
 :data:`~workbench.spinweb.design.robustness.TARGET_PROBABILITY`, also the design aid's
 robust-scale threshold), else "fail".  Payload: law, parameters, success_rate, ci95,
 reversal_rate, margins {"delay", "scale"}, design (the recommended M̂), uncertainty, verdict,
+verdicts (one requirement, ``success_probability``, as the other judged runs carry theirs),
 target, criteria.
 """
 
@@ -21,7 +22,8 @@ from typing import Any
 
 from workbench.errors import InputError, input_error_from
 from workbench.limits import MAX_SAMPLES
-from workbench.spinweb.design.robustness import TARGET_PROBABILITY
+from workbench.spinweb.design.robustness import TARGET_PROBABILITY, RobustnessReport
+from workbench.spinweb.requirements import RequirementVerdict
 from workbench.store import RunRecord, to_record
 
 from .common import checked_options, stages
@@ -204,6 +206,7 @@ def execute(
         "design": advice.summary(),
         "uncertainty": robust_options.uncertainty.model_dump(),
         "verdict": report.status,
+        "verdicts": {"success_probability": success_verdict(report, target).to_dict()},
         "target": target,
         "criteria": success_limits(requirements, robust_options).to_dict(),
     }
@@ -221,6 +224,15 @@ def execute(
         parent=settings["fit_run_id"],
     )
     return record, {"report": report, "advice": advice, "law": law, "reference": reference}
+
+
+def success_verdict(report: RobustnessReport, target: float) -> RequirementVerdict:
+    """The robust run's one requirement: the 95 % Wilson lower bound of its success rate ≥ p."""
+    low = float(report.ci95[0])
+    description = "P(every requirement met) ≥ p, by the 95 % Wilson lower bound"
+    return RequirementVerdict(
+        "success_probability", description, "1", low, target, low - target, low >= target
+    )
 
 
 def run(case: dict, source: str, options: dict, progress=None) -> RunRecord:

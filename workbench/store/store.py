@@ -36,12 +36,29 @@ from .schema import CaseRow, MetricRow, RunRow, TrajectoryRow
 #: Statuses of runs that did not finish (worker lost, time limit, crash): a rerun recomputes them.
 UNFINISHED = ("error", "timeout")
 QUERY_COLUMNS = ("run_id", "kind", "status", "case_name", "created", "message", "parent", "key")
+#: A run's law: the payload's (fits, designs), else the options' (runs given a law), else "".
+LAW = func.coalesce(RunRow.payload["law"].as_string(), RunRow.options["law"].as_string(), "")
+#: A run's verdict: the payload's "pass"/"fail" (judged runs), else its status.
+VERDICT = func.coalesce(RunRow.payload["verdict"].as_string(), RunRow.status)
+#: Sort keys by name, each a tuple of SQL expressions; "label" sorts by the parts of a run's
+#: label the database holds (case, law, kind; not the edited values, which live in the case).
 ORDER_COLUMNS = {
-    "created": RunRow.created,
+    "created": (RunRow.created,),
+    "kind": (RunRow.kind,),
+    "status": (RunRow.status,),
+    "case_name": (RunRow.case_name,),
+    "run_id": (RunRow.id,),
+    "law": (LAW,),
+    "verdict": (VERDICT,),
+    "label": (RunRow.case_name, LAW, RunRow.kind),
+}
+#: Exact-value filters of ``query`` and ``count`` by keyword.
+FILTER_COLUMNS = {
     "kind": RunRow.kind,
     "status": RunRow.status,
-    "case_name": RunRow.case_name,
-    "run_id": RunRow.id,
+    "case": RunRow.case_name,
+    "law": LAW,
+    "verdict": VERDICT,
 }
 
 
@@ -182,12 +199,13 @@ class Store:
             software_version=run.software_version,
         )
 
-    def _filtered(self, statement, kind, status, case, run_ids):
-        for column, value in ((RunRow.kind, kind), (RunRow.status, status)):
+    @staticmethod
+    def _filtered(statement, filters: dict[str, str | None], run_ids=None):
+        """``statement`` restricted to the runs whose ``FILTER_COLUMNS`` equal ``filters``'
+        values (None: any) and, where given, to ``run_ids``."""
+        for name, value in filters.items():
             if value is not None:
-                statement = statement.where(column == value)
-        if case is not None:
-            statement = statement.where(RunRow.case_name == case)
+                statement = statement.where(FILTER_COLUMNS[name] == value)
         if run_ids is not None:
             statement = statement.where(RunRow.id.in_(list(run_ids)))
         return statement
@@ -203,22 +221,26 @@ class Store:
         order_by: str = "created",
         descending: bool = True,
         metrics: bool = True,
+        law: str | None = None,
+        verdict: str | None = None,
     ) -> pd.DataFrame:
         """One row per run (``QUERY_COLUMNS``) plus one column per metric of the returned runs
-        (``metrics=False``: the run columns only, one indexed query, for pickers and lists)."""
+        (``metrics=False``: the run columns only, one indexed query, for pickers and lists),
+        filtered by exact values (``FILTER_COLUMNS``) and sorted by ``ORDER_COLUMNS[order_by]``."""
         if order_by not in ORDER_COLUMNS:
             raise InputError(
                 "order_by", f"unknown column {order_by!r}", f"use {list(ORDER_COLUMNS)}"
             )
-        column = ORDER_COLUMNS[order_by]
+        order = [c.desc() if descending else c.asc() for c in ORDER_COLUMNS[order_by]]
+        filters = {"kind": kind, "status": status, "case": case, "law": law, "verdict": verdict}
         statement = self._filtered(
             select(
                 RunRow.id.label("run_id"), RunRow.kind, RunRow.status, RunRow.case_name,
                 RunRow.created, RunRow.message, RunRow.parent, RunRow.key,
             ),
-            kind, status, case, run_ids,
+            filters, run_ids,
         )  # fmt: skip
-        statement = statement.order_by(column.desc() if descending else column.asc(), RunRow.id)
+        statement = statement.order_by(*order, RunRow.id)
         statement = statement.offset(offset).limit(limit)
         with self._reading() as connection:
             runs = connection.execute(statement).all()
@@ -239,20 +261,26 @@ class Store:
             frame = frame.join(wide, on="run_id")
         return frame
 
-    def count(self, kind: str | None = None, status: str | None = None, case: str | None = None):
-        statement = self._filtered(
-            select(func.count()).select_from(RunRow), kind, status, case, None
-        )
+    def count(
+        self,
+        kind: str | None = None,
+        status: str | None = None,
+        case: str | None = None,
+        law: str | None = None,
+        verdict: str | None = None,
+    ) -> int:
+        """How many runs pass the filters of :meth:`query`."""
+        filters = {"kind": kind, "status": status, "case": case, "law": law, "verdict": verdict}
+        statement = self._filtered(select(func.count()).select_from(RunRow), filters)
         with self._reading() as connection:
             return int(connection.scalar(statement))
 
     def run_details(self, run_ids: Sequence[str]) -> pd.DataFrame:
-        """Per run of ``run_ids``: its case hash, law (the payload's, else the options'),
+        """Per run of ``run_ids``: its case hash, law (``LAW``; "" for none),
         verdict and verdicts (the payload's; None where absent), read from the JSON columns
         without loading the records (labels and the runs table of the dashboard)."""
         statement = select(
-            RunRow.id.label("run_id"), RunRow.case_hash,
-            func.coalesce(RunRow.payload["law"].as_string(), RunRow.options["law"].as_string()),
+            RunRow.id.label("run_id"), RunRow.case_hash, LAW,
             RunRow.payload["verdict"].as_string(), RunRow.payload["verdicts"],
         ).where(RunRow.id.in_(list(run_ids)))  # fmt: skip
         with self._reading() as connection:
