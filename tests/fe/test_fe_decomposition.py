@@ -1,43 +1,107 @@
-"""The decomposition steps (issue 15, item 2): each switches on the effect it names."""
+"""The decomposition steps (issue 15, item 2): each switches on the effect it names, conserves
+H and closes its energy balance."""
 
+import math
+
+import numpy as np
 import pytest
 
 from workbench.spinweb.case import load_case
 from workbench.spinweb.fe.decomposition import (
     CASES,
     WEB_CABLE_STIFFNESS,
-    Step,
     figure,
     run_step,
     steps,
     table,
 )
+from workbench.spinweb.fe.energy import energy_balance
+from workbench.spinweb.fe.simulate import simulate, time_step
+from workbench.spinweb.fe.torque_codes import compile_law
+
+#: Simulated time of each step in these tests [s]: long enough for the arms to leave the hub,
+#: nodes to stick and the law to work (measured: 2-12 s of wall time per step).
+T_END = 2.0
 
 
-def _model(step):
-    return load_case(CASES / step.case, settings=step.settings).model()
+def _case(step):
+    return load_case(CASES / step.case, settings=step.settings)
 
 
 def test_steps_switch_on_one_effect_each():
-    """Flexible arms get the default web's cable EA (the fe-arms model's own, a second route);
-    only the contact step sticks at the hub radius; the last step is the real web."""
-    consistency, flexible, contact, real = steps()
-    web_cable = _model(real).material.axial_stiffness
+    """(a) has the folded real web's J₀ and station masses (the fe-arms model's own, a second
+    route) on stiff chains of its 2.5 m stations; (b) the default web's cable EA; only (d)
+    sticks at the hub radius among the consistency steps; (c) and the last are the real web."""
+    consistency, folded, flexible, unstuck, contact, real, calibrated = (_case(s) for s in steps())
+    web = real.model()
+    web_cable = web.material.axial_stiffness
     assert WEB_CABLE_STIFFNESS == pytest.approx(web_cable, rel=1e-12)
-    assert _model(flexible).material.axial_stiffness == pytest.approx(web_cable, rel=1e-12)
-    assert _model(consistency).material.axial_stiffness > 40 * web_cable
-    assert _model(flexible).rest_length[0] == pytest.approx(45.0507 / 19, rel=1e-4)  # ≤ 2.5 m
-    radii = [_model(step).hub_radius for step in (consistency, flexible, contact)]
-    assert radii == [0.0, 0.0, 6.3]
-    assert real.case == "fe-arms.toml" and real.settings == {}
+    assert flexible.model().material.axial_stiffness == pytest.approx(web_cable, rel=1e-12)
+    assert consistency.model().material.axial_stiffness > 40 * web_cable
+    assert flexible.model().rest_length[0] == pytest.approx(45.0507 / 19, rel=1e-4)  # ≤ 2.5 m
+    chains, layout = folded.model(), real.folded_web()
+    assert chains.total_inertia() == pytest.approx(web.total_inertia(), rel=1e-12)
+    assert chains.material.axial_stiffness == pytest.approx(
+        consistency.model().material.axial_stiffness, rel=1e-12
+    )
+    lengths = np.linalg.norm(np.diff(chains.positions[chains.bars], axis=1)[:, 0], axis=1)
+    assert np.allclose(lengths, 2.5, rtol=1e-12)
+    roots = chains.bars[:: chains.n_bars // 4, 0]
+    on_arms = web.mass[layout.arm >= 0].sum() + chains.mass[roots].sum()
+    assert chains.mass.sum() == pytest.approx(on_arms, rel=1e-12)
+    radii = [case.model().hub_radius for case in (consistency, folded, flexible, contact)]
+    assert radii == [0.0, 0.0, 0.0, 6.3]
+    assert unstuck.model().hub_radius == 0.0 and real.model().hub_radius == 6.3
+    assert calibrated.model().total_inertia() == web.total_inertia()  # the same FE web
+    assert calibrated.physics.parameters.pattern.startswith("fe-calibrated:")
 
 
-def test_a_step_keeps_angular_momentum_and_fills_the_table_and_figure():
-    """The flexible-arms step over its first 12 s: H to 1e-6; one table row, two curves."""
-    flexible = steps()[1]
-    row = run_step(Step(flexible.label, flexible.case, {**flexible.settings, "fe.t_end": 12.0}))
-    assert row.angular_momentum_error < 1e-6
-    frame = table([row])
-    assert frame.max_omega_difference.iloc[0] == row.comparison.max_omega_difference
+@pytest.fixture(scope="module")
+def rows(tmp_path_factory):
+    """Every step run and stored for ``T_END`` through ``workbench fe`` (one store)."""
+    db = f"sqlite:///{tmp_path_factory.mktemp('store') / 'runs.db'}"
+    return [run_step(step, db, T_END) for step in steps()]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("number", range(7))
+def test_each_step_keeps_angular_momentum_and_energy(rows, number):
+    """H to 1e-6 of H₀ (the stored summary) and E − E₀ = W − D to 0.1 % of E₀ (the stored
+    history, :mod:`workbench.spinweb.fe.energy`); sticking only removes energy."""
+    row = rows[number]
+    assert row.summary["fe_status"] == "ok"
+    assert row.summary["angular_momentum_error"] < 1e-6
+    assert row.energy.error < 1e-3
+    assert row.energy.dissipated > -1e-3 * row.energy.initial_energy
+    assert float(row.history.t.iloc[-1]) > T_END - 0.05  # the last history row
+
+
+@pytest.mark.slow
+def test_table_and_figure_have_every_step(rows):
+    frame = table(rows)
+    assert list(frame.step) == [s.label for s in steps()]
+    assert frame.angular_momentum_error.iloc[0] == rows[0].summary["angular_momentum_error"]
     assert frame.analytical_switch_time.iloc[0] == pytest.approx(10.7445, abs=1e-3)
-    assert len(figure([row]).data) == 2
+    assert len(figure(rows).data) == len(rows) + 1  # the FE runs, two analytical models
+
+
+@pytest.mark.slow
+def test_sticking_loses_energy_only_where_nodes_stick():
+    """Step (d) with the debt sampled at every step: the balance closes to 1e-4 of E₀ over the
+    steps where no node sticks or leaves, and the steps where nodes stick lose energy."""
+    case = _case(steps()[4])
+    model = case.model()
+    dt = time_step(model)
+    t_end = 1.5
+    result = simulate(
+        model,
+        compile_law(case.physics.law, dt),
+        t_end,
+        history_every=1,
+        chunks=math.ceil(t_end / dt),
+    )
+    balance = energy_balance(result.history)
+    assert balance.intervals == len(result.history) - 2
+    assert 0 < balance.sticking_intervals < balance.intervals / 10
+    assert balance.error < 1e-4
+    assert balance.dissipated > 1.0  # J: measured 2.09 J by 1.5 s

@@ -143,15 +143,21 @@ def case_data(
 
 
 def refuse_file_references(data: Mapping[str, Any], source: str) -> None:
-    """InputError when the case names a file on this machine (a tabulated law's ``[law] file``):
-    for cases that come from the dashboard, where no user input may name a server-side path."""
-    law = data.get("law")
-    if isinstance(law, Mapping) and "file" in law:
-        raise InputError(
-            f"{source}: [law].file",
-            "a case given to the dashboard cannot name a file on the server",
-            "give the table as times = [...] and torques = [...]",
-        )
+    """InputError when the case names a file on this machine (a tabulated law's ``[law] file``,
+    ``[model] calibrate_from_fe``): for cases that come from the dashboard, where no user input
+    may name a server-side path."""
+    references = [
+        ("model", "calibrate_from_fe", "calibrate the case on the command line"),
+        ("law", "file", "give the table as times = [...] and torques = [...]"),
+    ]
+    for section, key, fix in references:
+        table = data.get(section)
+        if isinstance(table, Mapping) and key in table:
+            raise InputError(
+                f"{source}: [{section}].{key}",
+                "a case given to the dashboard cannot name a file on the server",
+                fix,
+            )
 
 
 def load_case(

@@ -4,7 +4,7 @@ Schema (every section optional, unknown keys rejected)::
 
     [case]        kind = "physics", name, description
     [model]       kind = "hub-coiled" | "spool-coiled"; pattern = "star" | ...;
-                  coiling = "clockwise" | "counterclockwise"
+                  coiling = "clockwise" | "counterclockwise"; calibrate_from_fe = "fe.toml"
     [parameters]  WebParameters fields, each a number or { value = ..., source = "thesis" |
                   "assumption" }
     [initial]     omega (default ω₀), alpha_dot (default the start-up limit), hub-coiled only
@@ -58,6 +58,18 @@ class ModelSection(BaseModel):
     )
     coiling: Literal["clockwise", "counterclockwise"] = Field(
         "clockwise", description="direction the arms coil around the hub [-]"
+    )
+
+
+class PhysicsModelSection(ModelSection):
+    """The ``[model]`` table of a physics (or FE) case: also ``calibrate_from_fe``."""
+
+    calibrate_from_fe: str | None = Field(
+        None,
+        description=(
+            "FE case file (relative to this one) whose folded mesh gives J₀, a(L), b(L) "
+            "(workbench.spinweb.fe.calibration) [-]"
+        ),
     )
 
 
@@ -149,9 +161,15 @@ def physics_case(data: Mapping[str, Any], base: Path | None = None) -> PhysicsCa
     if unknown:
         raise InputError(f"[{unknown[0]}]", "unknown section", f"use {', '.join(SECTIONS)}")
     meta = _validated(CaseSection, data.get("case", {}), "[case]")
-    model = model_section_from_table(data.get("model", {}))
+    model = _validated(PhysicsModelSection, data.get("model", {}), "[model]")
     table = data.get("parameters", {})
     parameters = web_parameters_from_table(table, pattern=model.pattern)
+    if model.calibrate_from_fe is not None:  # J₀, a(L), b(L) of an FE mesh
+        from .fe.calibration import calibrated_parameters
+
+        path = (base or Path.cwd()) / model.calibrate_from_fe
+        overrides = calibrated_parameters(path, parameters.hub_radius)
+        parameters = web_parameters_from_table(table, **overrides)
     initial = _validated(InitialSection, data.get("initial", {}), "[initial]")
     law_table = dict(data.get("law", {}))
     if "file" in law_table:

@@ -21,13 +21,32 @@ import numpy as np
 
 from workbench.spinweb.fe.kernel import ATTACHED, CONTACT, FREE
 from workbench.spinweb.fe.material import CableMaterial
-from workbench.spinweb.fe.model import FEModel, lumped_masses, rigid_spin_velocities
+from workbench.spinweb.fe.model import ArmLayout, FEModel, lumped_masses, rigid_spin_velocities
 
 
 def arm_chain_masses(max_length: float, web_mass: float, arms: int, bars: int) -> np.ndarray:
     """Masses of the ``bars`` equal elements of one arm, root first: ∫ μ(σ) dσ over each."""
     sigma = max_length - np.linspace(0.0, max_length, bars + 1)  # distance from the tip
     return web_mass / (arms * max_length**2) * (sigma[:-1] ** 2 - sigma[1:] ** 2)
+
+
+def arm_area(web_mass: float, density: float, arms: int, max_length: float) -> float:
+    """A of a solid arm of the arm's mean mass per length, m_w / (ρ n L_max)."""
+    return web_mass / (density * arms * max_length)
+
+
+def chain_material(
+    youngs_modulus: float, area: float, bars: np.ndarray, mass: np.ndarray, step: float
+) -> CableMaterial:
+    """The arms' material: EA = E A, and a density that sets the wave speed c of the chain's
+    highest mode, ω_e² = EA/L_e (1/m_i + 1/m_j), c = ω_max L_e/2, so Δt = 0.9 L_e/c is stable
+    (the density only sets c here, not the node masses)."""
+    stiffness = youngs_modulus * area
+    omega_max = math.sqrt(
+        float(np.max(stiffness / step * (1 / mass[bars[:, 0]] + 1 / mass[bars[:, 1]])))
+    )
+    wave_speed = omega_max * step / 2.0
+    return CableMaterial(youngs_modulus, youngs_modulus / wave_speed**2, area)
 
 
 def coiled_arms_model(
@@ -66,15 +85,8 @@ def coiled_arms_model(
     kind = np.full(len(positions), CONTACT, dtype=np.int8)
     kind[np.arange(arms) * per_arm] = ATTACHED
     kind[tips] = FREE  # the uncoiled start L₀: the tip, free to leave
-    area = web_mass / (density * arms * max_length)
-    stiffness = youngs_modulus * area
-    # The chain's highest mode: ω_e² = EA/L_e (1/m_i + 1/m_j); Δt = 0.9 · 2/ω_max via a wave
-    # speed c = ω_max L_e/2 (the material's density only sets c here, not the masses).
-    omega_max = math.sqrt(
-        float(np.max(stiffness / step * (1 / mass[bars[:, 0]] + 1 / mass[bars[:, 1]])))
-    )
-    wave_speed = omega_max * step / 2.0
-    material = CableMaterial(youngs_modulus, youngs_modulus / wave_speed**2, area)
+    area = arm_area(web_mass, density, arms, max_length)
+    material = chain_material(youngs_modulus, area, bars, mass, step)
     return FEModel(
         positions=positions,
         velocities=rigid_spin_velocities(positions, omega0),
@@ -88,4 +100,5 @@ def coiled_arms_model(
         omega0=omega0,
         tip_nodes=tips,
         damping_beta=damping_beta,
+        arm_layout=ArmLayout(np.tile(np.arange(per_arm), arms), step, element),
     )

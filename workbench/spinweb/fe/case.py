@@ -18,14 +18,15 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from workbench.errors import InputError, input_error_from
 from workbench.limits import MAX_FE_NODES, MAX_FE_SNAPSHOT_NODES
 from workbench.spinweb.cases import PhysicsCase, apply_overrides, physics_case
-from workbench.spinweb.fe.arms import coiled_arms_model
+from workbench.spinweb.fe.arms import arm_area, coiled_arms_model
+from workbench.spinweb.fe.folded_arms import folded_arms_model
 from workbench.spinweb.fe.folding import FoldedWeb, coiled_star, incomplete_star, star_web
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
 from workbench.spinweb.fe.mesh import square_net
 from workbench.spinweb.fe.model import FEModel, web_model
 from workbench.spinweb.fe.run import run_case
 from workbench.spinweb.fe.simulate import FEResult
-from workbench.spinweb.parameters import WebParameters
+from workbench.spinweb.parameters import WebParameters, web_parameters_from_table
 
 CORNERS = 4
 
@@ -38,7 +39,7 @@ class FESection(BaseModel):
     mesh_width: float = Field(2.5, gt=0, description="Δ, model mesh width [m]")
     youngs_modulus: float = Field(YOUNGS_MODULUS, gt=0, description="E_ca [Pa]")
     density: float = Field(DENSITY, gt=0, description="ρ_ca [kg/m³]")
-    folding: Literal["coiled", "incomplete-star", "star", "arms"] = Field(
+    folding: Literal["coiled", "incomplete-star", "star", "arms", "folded-arms"] = Field(
         "coiled", description="how the web starts folded [-]"
     )
     fold_angle: float = Field(0.0, ge=0, le=3.141592653589793, description="θ of 'star' [rad]")
@@ -58,11 +59,14 @@ class FESection(BaseModel):
 
 @dataclass(frozen=True)
 class FECase:
-    """A loaded FE case: the physics case (analytical model, law) and the FE options."""
+    """A loaded FE case: the physics case (analytical model, law), the FE options and the
+    parameters the FE web is built from (the physics case's, before any ``[model]
+    calibrate_from_fe`` gave the analytical model the mesh's J₀, a(L), b(L))."""
 
     name: str
     physics: PhysicsCase
     fe: FESection
+    web: WebParameters
 
     kind: ClassVar[str] = "fe"
 
@@ -75,16 +79,16 @@ class FECase:
         return result.summary()
 
     def folded_web(self) -> FoldedWeb:
-        p, fe = self.physics.parameters, self.fe
+        p, fe = self.web, self.fe
         net = square_net(p.side_length, fe.mesh_width)
-        if fe.folding == "coiled":
+        if fe.folding in ("coiled", "folded-arms"):
             return coiled_star(net, fe.separation, fe.perturbation, fe.seed)
         if fe.folding == "incomplete-star":
             return incomplete_star(net)
         return star_web(net, fe.fold_angle)
 
     def model(self) -> FEModel:
-        p, fe = self.physics.parameters, self.fe
+        p, fe = self.web, self.fe
         if fe.folding == "arms":  # the analytical model's web (workbench.spinweb.fe.arms)
             return coiled_arms_model(
                 hub_radius=p.hub_radius,
@@ -100,8 +104,9 @@ class FECase:
                 contact=fe.contact,
                 damping_beta=fe.damping_beta,
             )
-        return web_model(
-            self.folded_web(),
+        folded = self.folded_web()
+        web = web_model(
+            folded,
             web_mass=p.web_mass,
             corner_mass=p.corner_mass / CORNERS,
             hub_inertia=p.hub_inertia_value,
@@ -112,6 +117,10 @@ class FECase:
             contact=fe.contact,
             damping_beta=fe.damping_beta,
         )
+        if fe.folding == "folded-arms":  # the star held folded (workbench.spinweb.fe.folded_arms)
+            area = arm_area(p.web_mass, fe.density, p.arms, p.max_length_value)
+            return folded_arms_model(folded, web, fe.youngs_modulus, area)
+        return web
 
 
 def fe_section(table: Mapping[str, Any]) -> FESection:
@@ -143,8 +152,11 @@ def fe_case(data: Mapping[str, Any], base: Path | None = None) -> FECase:
     """The FE case of a case dict; relative paths in it resolve against ``base``."""
     physics = physics_case({k: v for k, v in data.items() if k != "fe"}, base)
     fe = fe_section(data.get("fe", {}))
-    check_fe_size(physics.parameters, fe)
-    return FECase(name=physics.name, physics=physics, fe=fe)
+    web = physics.parameters
+    if physics.model.calibrate_from_fe is not None:
+        web = web_parameters_from_table(data.get("parameters", {}), pattern=physics.model.pattern)
+    check_fe_size(web, fe)
+    return FECase(name=physics.name, physics=physics, fe=fe, web=web)
 
 
 def check_fe_size(p: WebParameters, fe: FESection) -> None:

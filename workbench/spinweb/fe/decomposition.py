@@ -2,13 +2,23 @@
 (problems/cases/fe-consistency.toml) with one real-web effect switched on at a time, then the
 real web (fe-arms.toml), each beside the analytical model under the same law.
 
-Run: ``.venv/bin/python -m workbench.spinweb.fe.decomposition [FIGURE.html]`` prints the table
-(docs/fe-validation.md) and writes one plotly figure of ω(t), the analytical curve included.
+Each step is one ``workbench fe CASE --set ... --compare`` run, stored like any FE run (the
+dashboard's Web page shows it beside the analytical model); the table adds the run's energy
+balance (:mod:`.energy`) read back from the stored history.
+
+Run: ``.venv/bin/python -m workbench.spinweb.fe.decomposition [FIGURE.html] [--db URL]
+[--t-end T]`` prints the table (docs/fe-validation.md) and writes one plotly figure of ω(t),
+the analytical curve included.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import os
+import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,12 +26,17 @@ import pandas as pd
 import plotly.graph_objects as go
 
 from workbench.spinweb.case import load_case
-from workbench.spinweb.fe.compare import Comparison, compare
+from workbench.spinweb.fe.energy import EnergyBalance, energy_balance
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
+from workbench.store import open_store
 
 CASES = Path(__file__).resolve().parents[3] / "problems" / "cases"
 #: The default web's cable EA [N]: the 122 kg web on 8200 m of 2.5 m Zylon bars (fe-arms.toml).
 WEB_CABLE_STIFFNESS = YOUNGS_MODULUS * 122.0 / (DENSITY * 8200.0)
+#: The analytical model calibrated from the real web's mesh (:mod:`.calibration`).
+CALIBRATED = {"model.calibrate_from_fe": "fe-arms.toml"}
+#: The ``workbench fe`` command line, run with this interpreter.
+WORKBENCH = [sys.executable, "-c", "from workbench.cli import main; main()"]
 
 
 def flexible_arms_modulus(case) -> float:
@@ -44,66 +59,93 @@ def steps() -> list[Step]:
     """The rows, consistency case first, the real web last."""
     consistency = load_case(CASES / "fe-consistency.toml")
     flexible = {"fe.youngs_modulus": flexible_arms_modulus(consistency), "fe.mesh_width": 2.5}
+    folded = {"fe.folding": "folded-arms", "fe.mesh_width": 2.5}
     return [
         Step("consistency case", "fe-consistency.toml", {}),
-        Step("+ flexible arms (web cable EA, 2.5 m bars)", "fe-consistency.toml", flexible),
-        Step("+ hub contact with sticking", "fe-consistency.toml", {"fe.contact": True}),
+        Step("(a) real folding geometry and inertia", "fe-consistency.toml", folded),
+        Step("(b) flexible arms (web cable EA, 2.5 m bars)", "fe-consistency.toml", flexible),
+        Step(
+            "(c) real web, no sticking (a + b + star opens)", "fe-arms.toml", {"fe.contact": False}
+        ),
+        Step("(d) hub contact with sticking", "fe-consistency.toml", {"fe.contact": True}),
         Step("all: the real web (fe-arms)", "fe-arms.toml", {}),
+        Step("all, analytical J₀, a(L), b(L) from the FE mesh", "fe-arms.toml", CALIBRATED),
     ]
 
 
 @dataclass(frozen=True)
 class Row:
-    """The figures of one step and its comparison."""
+    """The stored run of one step: its summary figures, histories and energy balance."""
 
     step: Step
-    omega_min: float
-    omega_final: float
-    angular_momentum_error: float
-    comparison: Comparison
+    run_id: str
+    summary: dict
+    history: pd.DataFrame
+    analytical: pd.DataFrame
+    energy: EnergyBalance
 
 
-def run_step(step: Step) -> Row:
-    """The FE run of a step beside the analytical model."""
-    case = load_case(CASES / step.case, settings=step.settings)
-    result = case.run()
-    p = case.physics.parameters
-    comparison = compare(case.physics.run(), result, p.hub_radius, p.omega_0)
-    h = result.history
+def fe_command(step: Step, db: str, figure: Path, t_end: float | None) -> list[str]:
+    """The ``workbench fe`` command of a step (stores the run in ``db``)."""
+    edits = [f"--set={key}={value}" for key, value in step.settings.items()]
+    end = [] if t_end is None else ["--t-end", str(t_end)]
+    command = [*WORKBENCH, "fe", str(CASES / step.case), *edits, *end]
+    return [*command, "--compare", str(figure), "--json", "--db", db, "--force"]
+
+
+def run_step(step: Step, db: str, t_end: float | None = None) -> Row:
+    """Run and store a step with ``workbench fe`` (its progress on stderr), read it back."""
+    with tempfile.TemporaryDirectory() as folder:
+        command = fe_command(step, db, Path(folder) / "compare.html", t_end)
+        done = subprocess.run(command, stdout=subprocess.PIPE, text=True, check=False)
+    if done.returncode not in (0, 1):  # 1: the run fails a requirement of the case
+        raise RuntimeError(f"{' '.join(command)} exited with {done.returncode}")
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    store = open_store(db)
+    try:
+        record = store.load(summary["run_id"])
+    finally:
+        store.close()
+    history = record.trajectories["history"]
     return Row(
         step,
-        float(h.omega.min()),
-        float(h.omega.iloc[-1]),
-        float(result.figures["angular_momentum_error"]),
-        comparison,
+        summary["run_id"],
+        summary,
+        history,
+        record.trajectories["analytical"],
+        energy_balance(history),
     )
 
 
 def table(rows: list[Row]) -> pd.DataFrame:
-    """One line per step: ω_min, ω(t_f), largest |Δω|/ω₀, FE and analytical switch times, H."""
-    return pd.DataFrame(
-        {
-            "step": [r.step.label for r in rows],
-            "omega_min": [r.omega_min for r in rows],
-            "omega_final": [r.omega_final for r in rows],
-            "max_omega_difference": [r.comparison.max_omega_difference for r in rows],
-            "fe_switch_time": [r.comparison.fe_switch_time for r in rows],
-            "analytical_switch_time": [r.comparison.arm_deployment_time for r in rows],
-            "angular_momentum_error": [r.angular_momentum_error for r in rows],
-        }
+    """One line per step: ω_min, ω(t_f), largest |Δω|/ω₀, switch times, H and energy errors."""
+    names = (
+        "omega_min",
+        "omega_final",
+        "analytical_max_omega_difference",
+        "fe_switch_time",
+        "analytical_switch_time",
+        "angular_momentum_error",
     )
+    frame = pd.DataFrame([{k: r.summary[k] for k in names} for r in rows])
+    energy = pd.DataFrame([r.energy.figures() for r in rows])
+    steps_ = pd.DataFrame({"step": [r.step.label for r in rows]})
+    runs = pd.DataFrame({"run_id": [r.run_id[:8] for r in rows]})
+    return pd.concat([steps_, frame, energy, runs], axis=1)
 
 
 def figure(rows: list[Row]) -> go.Figure:
-    """ω(t) of every step's FE run and of the analytical model (the first step's)."""
+    """ω(t) of every step's FE run and of the analytical model (the first step's, and the
+    calibrated one's)."""
     fig = go.Figure()
-    first = rows[0].comparison.frame
-    fig.add_trace(
-        go.Scatter(x=first.t, y=first.omega_analytical, name="analytical", line={"dash": "dash"})
-    )
+    first = rows[0].analytical
+    fig.add_trace(go.Scatter(x=first.t, y=first.omega, name="analytical", line={"dash": "dash"}))
     for r in rows:
-        f = r.comparison.frame
-        fig.add_trace(go.Scatter(x=f.t, y=f.omega_fe, name=r.step.label))
+        if r.step.settings == CALIBRATED:
+            a, name = r.analytical, "analytical, calibrated from the FE mesh"
+            fig.add_trace(go.Scatter(x=a.t, y=a.omega, name=name, line={"dash": "dot"}))
+        else:
+            fig.add_trace(go.Scatter(x=r.history.t, y=r.history.omega, name=r.step.label))
     fig.update_layout(
         title="Analytical model vs FE web, one effect at a time",
         xaxis_title="t [s]",
@@ -112,11 +154,21 @@ def figure(rows: list[Row]) -> go.Figure:
     return fig
 
 
-def main() -> None:
-    rows = [run_step(step) for step in steps()]
-    print(table(rows).to_string(index=False, float_format="{:.3g}".format))
-    if len(sys.argv) > 1:
-        figure(rows).write_html(sys.argv[1])
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("figure", nargs="?", help="write the ω(t) figure here (HTML)")
+    default_db = os.environ.get("WORKBENCH_DB", "sqlite:///workbench.db")
+    parser.add_argument("--db", default=default_db, help="store URL (as workbench fe's --db)")
+    parser.add_argument("--t-end", type=float, help="simulated time (default: the cases')")
+    args = parser.parse_args(argv)
+    rows = []
+    for number, step in enumerate(steps(), 1):
+        print(f"step {number} of {len(steps())}: {step.label}", file=sys.stderr, flush=True)
+        rows.append(run_step(step, args.db, args.t_end))
+    with pd.option_context("display.width", 250, "display.max_columns", 30):
+        print(table(rows).to_string(index=False, float_format="{:.4g}".format))
+    if args.figure:
+        figure(rows).write_html(args.figure)
 
 
 if __name__ == "__main__":

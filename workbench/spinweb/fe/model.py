@@ -12,6 +12,18 @@ from workbench.spinweb.fe.material import CableMaterial, area_for_web_mass
 
 
 @dataclass(frozen=True)
+class ArmLayout:
+    """Where the mass sits along the star arms (:mod:`.calibration`): each node's ``station``,
+    steps of ``spacing`` from its arm's root (0: on the hub or off the arms; the tips at the
+    largest station), and each active bar's mass ``bar_mass`` (a node's mass beyond its bars'
+    halves is a point mass, e.g. a corner mass)."""
+
+    station: np.ndarray  # (n,) int
+    spacing: float
+    bar_mass: np.ndarray  # (b,)
+
+
+@dataclass(frozen=True)
 class FEModel:
     """Everything the time loop needs, in SI units; arrays are copied by each run."""
 
@@ -27,6 +39,7 @@ class FEModel:
     omega0: float
     tip_nodes: np.ndarray  # nodes whose mean in-plane radius measures the deployment
     damping_beta: float = 0.0
+    arm_layout: ArmLayout | None = None  # None: a web without star arms
 
     @property
     def n_nodes(self) -> int:
@@ -109,4 +122,7 @@ def web_model(
         omega0=omega0,
         tip_nodes=corners,
         damping_beta=damping_beta,
+        arm_layout=ArmLayout(
+            folded.station, net.mesh_width, (material.mass_per_length() * rest)[~inside]
+        ),
     )

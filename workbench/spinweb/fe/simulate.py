@@ -31,7 +31,11 @@ from workbench.spinweb.fe.torque_codes import CompiledLaw
 @dataclass
 class FEResult(StatusResult):
     """Outcome of one FE run: ``status`` is "ok" or "diverged", with a readable ``message``;
-    ``figures`` are the summary figures (:func:`workbench.spinweb.fe.run.summarise`)."""
+    ``figures`` are the summary figures (:func:`workbench.spinweb.fe.run.summarise`).
+
+    The history's ``switch_debt`` column is Σ debt[e], the switch energy errors the loop has
+    not yet removed (:mod:`.kernel`, step 5), sampled at the last step of each chunk (NaN on
+    the other rows): E − Σ debt is the energy the loop conserves (:mod:`.energy`)."""
 
     status: FEStatus
     message: str
@@ -107,12 +111,15 @@ def simulate(
     layout = loop_layout(model, threads)
     rows = frames = done = 0
     status = 0
-    per_chunk = max(1, math.ceil(n_steps / chunks))
+    # Chunks of whole history intervals, the first one step longer, so that each chunk's last
+    # step is a history row and its debt can be sampled there.
+    per_chunk = history_every * max(1, math.ceil(n_steps / (chunks * history_every)))
+    debt_rows, debts = [], []
     start = time.perf_counter()
     with Progress(transient=True, disable=not progress) as bar:
         task = bar.add_task("FE web", total=n_steps)
         while True:
-            count = min(per_chunk, n_steps - done)
+            count = min(per_chunk + (done == 0), n_steps - done)
             last = done + count >= n_steps
             record = Recording(
                 history_every, history[rows:], snapshot_every, snapshots[frames:], bound
@@ -123,6 +130,9 @@ def simulate(
             rows += r
             frames += fr
             done += taken
+            if (done - 1) % history_every == 0 and (done - 1) // history_every < rows:
+                debt_rows.append((done - 1) // history_every)
+                debts.append(float(loop.debt.sum()))
             bar.update(task, completed=done)
             if report is not None:
                 report(done, n_steps)
@@ -130,6 +140,8 @@ def simulate(
                 break
     wall = time.perf_counter() - start
     frame = pd.DataFrame(history[:rows], columns=list(HISTORY_COLUMNS))
+    frame["switch_debt"] = np.nan
+    frame.loc[debt_rows, "switch_debt"] = debts
     if status == STATUS_DIVERGED:
         state, message = "diverged", f"instability detected at step {done} (t = {done * dt:.4g} s)"
     else:

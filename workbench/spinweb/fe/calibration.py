@@ -1,0 +1,135 @@
+"""The analytical model calibrated from the FE web (issue 15, item 3): ``[model]
+calibrate_from_fe = "fe-arms.toml"`` takes J₀, a(L) and b(L) from the folded FE mesh of that
+case file instead of the folding pattern's.
+
+- J₀ = J_hub + Σ m ρ² of every node of the folded mesh (:meth:`FEModel.total_inertia`).
+- a(L), the mass of the uncoiled part of all arms (Eq. 3.21): the mesh's mass within L of the
+  tips along the arms (:class:`~.model.ArmLayout`: a bar's mass spread evenly between its end
+  stations, a node's point mass at its station), sampled at every station L_k = k Δ and fitted
+  by a(L) = c₀ + c₁ L + c₂ L² (least squares).  The star pattern's a(L) = m_c + m_w L²/L_max²
+  is of this form, so a mesh built to it gives it back.
+- b(L) = ∫ l dm about the point where the arm leaves the hub (Eq. 3.22, as corrected in
+  docs/references.md §1); db/dL = a(L), so b(L) = c₀ L + c₁ L²/2 + c₂ L³/3.
+- L_max is the mesh's arm length K Δ, and the hub of the coiled model (Eqs. 3.41–3.43) gets the
+  rest of J₀: J_hub = J₀ − a(L_max) r², so that J_hub + a(L_max) r² = J₀.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from workbench.errors import InputError
+from workbench.spinweb.fe.model import FEModel, lumped_masses
+from workbench.spinweb.patterns import FoldingPattern, register_pattern
+
+FIELD = "[model].calibrate_from_fe"
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """J₀, a(L) = c₀ + c₁ L + c₂ L² and L_max of a folded FE mesh."""
+
+    initial_inertia: float  # J₀ [kg m²]
+    coefficients: tuple[float, float, float]  # c₀ [kg], c₁ [kg/m], c₂ [kg/m²]
+    max_length: float  # K Δ [m]
+    fit_error: float  # largest |a_fit − a_mesh| at the stations [kg]
+
+    def a(self, length):
+        """a(L), Eq. 3.21."""
+        c0, c1, c2 = self.coefficients
+        return c0 + c1 * length + c2 * length**2
+
+    def b(self, length):
+        """b(L) = ∫₀ᴸ a, Eq. 3.22."""
+        c0, c1, c2 = self.coefficients
+        return length * (c0 + c1 * length / 2 + c2 * length**2 / 3)
+
+    def hub_inertia(self, hub_radius: float) -> float:
+        """J_hub = J₀ − a(L_max) r² of the coiled model."""
+        return self.initial_inertia - self.a(self.max_length) * hub_radius**2
+
+
+def uncoiled_mass(model: FEModel) -> tuple[np.ndarray, np.ndarray]:
+    """(L_k, a(L_k)) at every station of the mesh's arms: the mass within L_k of the tips."""
+    layout = model.arm_layout
+    stations = 0 if layout is None else int(layout.station.max())
+    if stations == 0:
+        raise InputError(FIELD, "the FE web has no star arms", 'fold it as "coiled" or "arms"')
+    station, spacing = layout.station, layout.spacing
+    point = model.mass - lumped_masses(model.n_nodes, model.bars, layout.bar_mass)
+    lengths = np.arange(stations + 1) * spacing
+    sigma = (stations - station) * spacing  # distance from the tip along the arm
+    on_arms = station > 0
+    ends = station[model.bars]
+    moves = ends.max(axis=1) > 0  # bars with an end on an arm leave the hub with it
+    near = (stations - ends.max(axis=1)) * spacing
+    far = (stations - ends.min(axis=1)) * spacing
+    span = np.where(far > near, far - near, 1.0)
+    a = np.empty(len(lengths))
+    for k, length in enumerate(lengths):
+        share = np.where(far > near, np.clip((length - near) / span, 0.0, 1.0), near <= length)
+        a[k] = np.sum(point[on_arms & (sigma <= length)]) + np.sum((layout.bar_mass * share)[moves])
+    return lengths, a
+
+
+def calibrate(model: FEModel) -> Calibration:
+    """The :class:`Calibration` of a folded FE model (module docstring)."""
+    lengths, a = uncoiled_mass(model)
+    c2, c1, c0 = np.polyfit(lengths, a, 2)
+    fitted = c0 + c1 * lengths + c2 * lengths**2
+    return Calibration(
+        model.total_inertia(),
+        (float(c0), float(c1), float(c2)),
+        float(lengths[-1]),
+        float(np.abs(fitted - a).max()),
+    )
+
+
+def calibrated_pattern(calibration: Calibration, name: str) -> FoldingPattern:
+    """A folding pattern with the calibrated a(L), b(L) and L_max, registered as ``name``."""
+    c0, c1, c2 = calibration.coefficients
+    return register_pattern(
+        FoldingPattern(
+            name=name,
+            equations="3.21, 3.22 fitted to the FE mesh",
+            deployed_mass=lambda L, c, m: calibration.a(L),
+            first_moment=lambda L, c, m: calibration.b(L),
+            max_length=lambda p: calibration.max_length,
+            line_density=lambda l, L, c: c1 + 2 * c2 * (L - l),
+            tip_mass=lambda c: c0,
+        )
+    )
+
+
+def fe_calibration(path: Path) -> Calibration:
+    """The calibration of the FE web of the case file at ``path``; a one-line InputError naming
+    :data:`FIELD` when the file cannot be read or is not an FE case with star arms."""
+    from workbench.spinweb.case import load_case
+    from workbench.tomlfile import read_toml
+
+    fix = 'name an FE case file ([case] kind = "fe"), relative to this case file'
+    try:
+        data = read_toml(path)
+        model_table = {k: v for k, v in data.get("model", {}).items() if k != "calibrate_from_fe"}
+        case = load_case({**data, "model": model_table}, str(path), path.parent, kinds=("fe",))
+        return calibrate(case.model())
+    except InputError as error:
+        if error.where == FIELD:
+            raise
+        raise InputError(FIELD, f"{path}: {error}", fix) from None
+
+
+def calibrated_parameters(path: Path, hub_radius: float) -> dict[str, object]:
+    """The [parameters] overrides of a calibrated analytical case: the registered pattern's
+    name, L_max and J_hub (:class:`Calibration`) for a hub of radius ``hub_radius``."""
+    calibration = fe_calibration(path)
+    name = f"fe-calibrated:{path.resolve()}"
+    calibrated_pattern(calibration, name)
+    return {
+        "pattern": name,
+        "max_length": calibration.max_length,
+        "hub_inertia": calibration.hub_inertia(hub_radius),
+    }
