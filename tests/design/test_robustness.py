@@ -1,5 +1,7 @@
 """Robustness Monte-Carlo: reproducible bit for bit, the batch checked against the simulator."""
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -10,11 +12,16 @@ from workbench.laws import Delay, make_law
 from workbench.sim.batch import stack_constants
 from workbench.sim.options import SimulationOptions
 from workbench.sim.simulate import simulate
-from workbench.spinweb.design.robustness import RobustnessOptions, run_robustness
+from workbench.spinweb.design.robustness import (
+    RobustnessOptions,
+    early_failures,
+    run_robustness,
+)
 from workbench.spinweb.design.sampled_batch import Controller, run_sampled
 from workbench.spinweb.design.statistics import wilson_interval
 from workbench.spinweb.design.uncertainty import UncertaintySet, draw_samples
 from workbench.spinweb.models import HUB_COILED, hub_coiled_initial_state
+from workbench.spinweb.requirements import resolve
 
 SHORT = 30.0  # s: coil-off and the first swings, enough to exercise every part
 
@@ -110,3 +117,16 @@ def test_the_first_samples_do_not_depend_on_the_sample_count(web_parameters):
     few = draw_samples(web_parameters, UncertaintySet(), 5, seed=4)
     many = draw_samples(web_parameters, UncertaintySet(), 50, seed=4)
     pd.testing.assert_frame_equal(few.table(), many.table().iloc[:5], check_exact=True)
+
+
+def test_samples_the_early_screen_fails_fail_the_full_run(mk_law, web_parameters):
+    """The screen to 12 s (the coil-off dip) against the full runs to 30 s: every sample it
+    fails also fails in full (it runs the same steps), and it finds some but not every one."""
+    options = _options(samples=24, omega_floor=0.155, uncertainty=UncertaintySet(delay_max=1.0))
+    requirements = dataclasses.replace(resolve(None, web_parameters), final_time=SHORT)
+    full = run_robustness(mk_law, web_parameters, SHORT, options, requirements=requirements)
+    early = early_failures(mk_law, web_parameters, requirements, options, until=12.0)
+    failed = ~full.table["success"].to_numpy()
+    assert early.shape == failed.shape
+    assert np.all(failed[early])
+    assert 0 < np.count_nonzero(early) < np.count_nonzero(failed)

@@ -7,14 +7,22 @@ fails it about half the time.  Designs with every limit moved inwards by a share
 whose ∫M² grows with ρ; the robust design is the one with the smallest ρ whose success rate has
 a lower 95 % Wilson bound ≥ p, found by doubling ρ until a design passes, then bisecting.  Every
 step uses the same samples (one seed), so the rates of two steps differ only by the law.
+
+Each step's Monte-Carlo is first screened up to twice the design's straightening time, where
+the hub's dip and any reversal happen (:func:`~.robustness.early_failures`): the samples that
+fail there fail the full run too, so where they alone put the Wilson bound below p the step
+fails without its runs to t_f.  Each tightened design starts from the previous step's solution
+and final mesh (``mesh_from_previous``).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -23,7 +31,8 @@ from workbench.spinweb.requirements import Requirements
 from .designer import DesignOptions, DesignResult, make_designer
 from .families import family
 from .reference import ReferenceTrajectory
-from .robustness import RobustnessOptions, RobustnessReport, run_robustness
+from .robustness import RobustnessOptions, RobustnessReport, early_failures, run_robustness
+from .statistics import wilson_interval
 
 Progress = Callable[[float, str], None] | None
 
@@ -43,22 +52,34 @@ class RobustDesignOptions(BaseModel):
 
 @dataclass
 class RobustStep:
-    """One member of the family: its share ρ, design and Monte-Carlo outcome."""
+    """One member of the family: its share ρ, design, screened failures and Monte-Carlo outcome
+    (``report`` None: the screen alone proved the rate too low)."""
 
     share: float
     design: DesignResult
-    report: RobustnessReport
+    samples: int
+    early_failures: int
+    report: RobustnessReport | None = None
 
     @property
     def lower_bound(self) -> float:
-        return float(self.report.ci95[0])
+        """The Wilson lower bound of the full run (NaN when it was not run)."""
+        return float(self.report.ci95[0]) if self.report is not None else math.nan
+
+    @property
+    def lower_bound_at_most(self) -> float:
+        """The Wilson lower bound if every sample the screen passed also passed the full run."""
+        return wilson_interval(self.samples - self.early_failures, self.samples)[0]
 
     def row(self) -> dict[str, Any]:
+        rate = self.report.success_rate if self.report is not None else math.nan
         return {
             "share": self.share,
             "effort_ratio": self.design.effort_ratio,
             "nominal_verdict": self.design.status,
-            "success_rate": self.report.success_rate,
+            "early_failures": self.early_failures,
+            "lower_bound_at_most": self.lower_bound_at_most,
+            "success_rate": rate,
             "lower_bound": self.lower_bound,
             **self.design.parameters,
         }
@@ -77,11 +98,16 @@ class RobustDesign:
 
     @property
     def chosen(self) -> RobustStep:
-        """The least-effort passing step, else the one with the highest lower bound."""
+        """The least-effort passing step, else the most robust one (:meth:`most_robust`)."""
         passing = self.passing()
         if passing:
             return min(passing, key=lambda s: s.design.effort_ratio)
-        return max(self.steps, key=lambda s: s.lower_bound)
+        return self.most_robust()
+
+    def most_robust(self) -> RobustStep:
+        """The step with the highest lower bound it can have (the fewest screened failures), the
+        fully run one of those first."""
+        return max(self.steps, key=lambda s: (-s.early_failures, s.report is not None, -s.share))
 
     @property
     def status(self) -> str:
@@ -102,6 +128,12 @@ class RobustDesign:
         )
         if self.status == "fail":
             text += "; no tightening tried reaches p"
+            screened = [s for s in self.steps if s.report is None]
+            if screened:
+                text += (
+                    f" ({len(screened)} of {len(self.steps)} failed by the screen to twice the "
+                    "straightening time)"
+                )
         return text
 
     def to_dataframe(self) -> pd.DataFrame:
@@ -140,17 +172,32 @@ def robust_design(
         margin_samples=1,
     )
     outcome = RobustDesign(options.probability, options.samples)
+    tightened = (design_options or DesignOptions()).model_copy(update={"mesh_from_previous": True})
     previous = None
 
     def member(share: float) -> RobustStep:
         nonlocal previous
         if progress is not None:
             progress(min(0.95, len(outcome.steps) / 8), f"robust design: ρ = {share:.4g}")
-        designer = make_designer(law, reference, req.tightened(share), design_options)
+        aimed = req.tightened(share)
+        designer = make_designer(law, reference, aimed, design_options if share == 0 else tightened)
         design = designer.design(previous=previous).judged_against(req)
         previous = design.solution or previous
         built = family(law).build(list(design.parameters.values()), reference)
-        report = run_robustness(
+        straight = design.run.straight_time
+        until = 2 * straight if straight is not None else req.final_time
+        screen = until < req.final_time
+        failed = (
+            early_failures(built, reference.parameters, req, monte_carlo, until) if screen else []
+        )
+        step = RobustStep(share, design, options.samples, int(np.count_nonzero(failed)))
+        if step.lower_bound_at_most >= options.probability:
+            step.report = monte_carlo_of(built)
+        outcome.steps.append(step)
+        return step
+
+    def monte_carlo_of(built) -> RobustnessReport:
+        return run_robustness(
             built,
             reference.parameters,
             req.final_time,
@@ -158,9 +205,6 @@ def robust_design(
             requirements=req,
             target=options.probability,
         )
-        step = RobustStep(share, design, report)
-        outcome.steps.append(step)
-        return step
 
     def passes(step: RobustStep) -> bool:
         return step.design.success and step.lower_bound >= options.probability
@@ -180,6 +224,12 @@ def robust_design(
                     high = middle
                 else:
                     low = middle
+    if not outcome.passing():
+        fallback = outcome.most_robust()
+        if fallback.report is None:
+            fallback.report = monte_carlo_of(
+                family(law).build(list(fallback.design.parameters.values()), reference)
+            )
     if progress is not None:
         progress(1.0, f"robust design: {outcome.status}")
     return outcome

@@ -191,9 +191,45 @@ def run_robustness(
     _check(options)
     samples = draw_samples(parameters, options.uncertainty, options.samples, options.seed)
     lanes = _lanes(samples, options)
+    summaries = _map(_chunks(law, samples, lanes, options, final_time), options.workers, progress)
+    outcome = _outcomes(summaries, success_limits(requirements, options))
+    table = pd.concat([lanes, outcome], axis=1)
+    return _report(law, label, table, samples, options, target)
+
+
+def early_failures(
+    law: FeedbackLaw,
+    parameters: WebParameters,
+    requirements: Requirements,
+    options: RobustnessOptions,
+    until: float,
+) -> np.ndarray:
+    """Which samples of :func:`run_robustness` (main curve) already fail by t = ``until``
+    (rounded up to a controller step): the hub reversed (a status other than "ok" is final) or
+    ω fell below ω_min (the minimum only falls later).  A lane run to ``until`` takes the same
+    steps, samples and noise as the first part of its run to t_f, so these samples fail the
+    full run too: a cheap screen that can prove a success rate too low."""
+    until = math.ceil(until / options.step) * options.step  # on the sample grid
+    samples = draw_samples(parameters, options.uncertainty, options.samples, options.seed)
+    main = options.model_copy(update={"delay_grid": (), "scale_grid": ()})
+    lanes = _lanes(samples, main)
+    summaries = _map(_chunks(law, samples, lanes, main, until), main.workers, None)
+    floor = success_limits(requirements, options).omega_min
+    failed = [~s.capped & ((s.status != "ok") | (s.omega_min < floor)) for s in summaries]
+    return np.concatenate(failed)
+
+
+def _chunks(
+    law: FeedbackLaw,
+    samples: Samples,
+    lanes: pd.DataFrame,
+    options: RobustnessOptions,
+    t_end: float,
+) -> list[_Chunk]:
+    """The lanes cut into chunks of ``options.chunk`` (default: two halves, at most 2048)."""
     ids = lanes["sample"].to_numpy()
     size = options.chunk or min(2048, -(-len(lanes) // 2))
-    chunks = [
+    return [
         _Chunk(
             [samples.parameters[i] for i in ids[start : start + size]],
             law,
@@ -204,15 +240,11 @@ def run_robustness(
             ids[start : start + size],
             options.seed,
             options.uncertainty.noise_period,
-            final_time,
+            t_end,
             options.step,
         )
         for start in range(0, len(lanes), size)
     ]
-    summaries = _map(chunks, options.workers, progress)
-    outcome = _outcomes(summaries, success_limits(requirements, options))
-    table = pd.concat([lanes, outcome], axis=1)
-    return _report(law, label, table, samples, options, target)
 
 
 def _map(chunks: Sequence[_Chunk], workers: int | None, progress) -> list[LaneSummary]:
