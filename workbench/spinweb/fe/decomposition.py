@@ -118,11 +118,13 @@ def run_step(step: Step, db: str, t_end: float | None = None) -> Row:
 
 
 def table(rows: list[Row]) -> pd.DataFrame:
-    """One line per step: ω_min, ω(t_f), largest |Δω|/ω₀, switch times, H and energy errors."""
+    """One line per step: ω_min, ω(t_f) (FE and analytical), largest |Δω|/ω₀, switch times, H
+    and the energy balance."""
     names = (
         "omega_min",
         "omega_final",
         "analytical_max_omega_difference",
+        "analytical_omega_final",
         "fe_switch_time",
         "analytical_switch_time",
         "angular_momentum_error",

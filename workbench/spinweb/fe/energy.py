@@ -7,8 +7,11 @@ the bar's next switch).  W = ∫ M ω dt is the work of the hub torque (trapezoi
 history rows).  D is the energy the inelastic sticking contact removes (kernel step 6), measured
 as the energy lost over the intervals between debt samples in which the number of nodes on the
 hub changed (one history row either side included); over every other interval the balance
-must close by itself.  Without sticking the
-loop conserves E exactly up to round-off and the O(Δt²) oscillation of taut bars.
+must close by itself.  The error is the largest |E − E(0) − W + D| relative to the largest E of
+the run (the torque may pump several times E(0) into the web).  With debt samples at every step
+(``simulate(..., history_every=1, chunks=steps)``) D is the loss of the sticking steps alone;
+with the coarse samples of a stored run an interval often holds a sticking step, and D then
+takes the whole loss of those intervals (``sticking_intervals`` says how many).
 """
 
 from __future__ import annotations
