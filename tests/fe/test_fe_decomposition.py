@@ -1,8 +1,6 @@
 """The decomposition steps (issue 15, item 2): each switches on the effect it names, conserves
 H and closes its energy balance."""
 
-import math
-
 import numpy as np
 import pytest
 
@@ -11,13 +9,11 @@ from workbench.spinweb.fe.decomposition import (
     CASES,
     WEB_CABLE_STIFFNESS,
     figure,
+    per_step_balance,
     run_step,
     steps,
     table,
 )
-from workbench.spinweb.fe.energy import energy_balance
-from workbench.spinweb.fe.simulate import simulate, time_step
-from workbench.spinweb.fe.torque_codes import compile_law
 
 #: Simulated time of each step in these tests [s]: long enough for the arms to leave the hub,
 #: nodes to stick and the law to work (measured: 2-12 s of wall time per step).
@@ -89,19 +85,8 @@ def test_table_and_figure_have_every_step(rows):
 def test_sticking_loses_energy_only_where_nodes_stick():
     """Step (d) with the debt sampled at every step: the balance closes to 1e-4 of E₀ over the
     steps where no node sticks or leaves, and the steps where nodes stick lose energy."""
-    case = _case(steps()[4])
-    model = case.model()
-    dt = time_step(model)
-    t_end = 1.5
-    result = simulate(
-        model,
-        compile_law(case.physics.law, dt),
-        t_end,
-        history_every=1,
-        chunks=math.ceil(t_end / dt),
-    )
-    balance = energy_balance(result.history)
-    assert balance.intervals == len(result.history) - 2
+    balance = per_step_balance(steps()[4], 1.5)
+    assert balance.intervals > 50_000  # a two-step interval at most (Δt = 2.8e-5 s)
     assert 0 < balance.sticking_intervals < balance.intervals / 10
     assert balance.error < 1e-4
     assert balance.dissipated > 1.0  # J: measured 2.09 J by 1.5 s
