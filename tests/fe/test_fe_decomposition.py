@@ -63,12 +63,14 @@ def rows(tmp_path_factory):
 @pytest.mark.parametrize("number", range(7))
 def test_each_step_keeps_angular_momentum_and_energy(rows, number):
     """H to 1e-6 of H₀ (the stored summary) and E − E₀ = W − D to 0.1 % of E₀ (the stored
-    history, :mod:`workbench.spinweb.fe.energy`); sticking only removes energy."""
+    history, :mod:`workbench.spinweb.fe.energy`); sticking only removes energy, and the switch
+    impulses keep up with the switch errors (the debt stays below 1 % of E₀)."""
     row = rows[number]
     assert row.summary["fe_status"] == "ok"
     assert row.summary["angular_momentum_error"] < 1e-6
     assert row.energy.error < 1e-3
     assert row.energy.dissipated > -1e-3 * row.energy.initial_energy
+    assert row.energy.largest_debt < 1e-2 * row.energy.initial_energy  # no spurious energy
     assert float(row.history.t.iloc[-1]) > T_END - 0.05  # the last history row
 
 

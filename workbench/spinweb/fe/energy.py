@@ -11,7 +11,9 @@ must close by itself.  The error is the largest |E − E(0) − W + D| relative 
 the run (the torque may pump several times E(0) into the web).  With debt samples at every step
 (``simulate(..., history_every=1, chunks=steps)``) D is the loss of the sticking steps alone;
 with the coarse samples of a stored run an interval often holds a sticking step, and D then
-takes the whole loss of those intervals (``sticking_intervals`` says how many).
+takes the whole loss of those intervals (``sticking_intervals`` says how many).  A large debt
+means the trajectory carries that much spurious energy: the switch impulses could not take it
+back (light nodes beside heavy ones, as near the point-mass limit, docs/fe-validation.md).
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ class EnergyBalance:
     dissipated: float  # D(t_end): lost over the intervals in which nodes stuck or left
     residual: float  # the largest |E − E(0) − W + D| over the debt samples
     error: float  # residual / max E: relative to the most energy the web held
+    largest_debt: float  # the largest switch debt sampled: energy the trajectory carries in excess
     intervals: int  # intervals between debt samples
     sticking_intervals: int  # of which the number of nodes on the hub changed
 
@@ -43,6 +46,7 @@ class EnergyBalance:
             "dissipated": self.dissipated,
             "energy_residual": self.residual,
             "energy_error": self.error,
+            "largest_debt": self.largest_debt,
             "sticking_intervals": self.sticking_intervals,
             "intervals": self.intervals,
         }
@@ -79,6 +83,7 @@ def energy_balance(history: pd.DataFrame) -> EnergyBalance:
         dissipated=float(dissipated[-1]) if len(dissipated) else 0.0,
         residual=float(np.abs(residual).max()),
         error=float(np.abs(residual).max() / corrected.max()),
+        largest_debt=float(history.switch_debt.max()),
         intervals=len(deficit),
         sticking_intervals=int(sticking.sum()),
     )
