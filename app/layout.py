@@ -51,6 +51,15 @@ def frame() -> html.Div:
 
 #: What an empty page says (instead of blank axes).
 NO_RUNS = "no runs chosen: tick runs on the Runs page, or solve a case on the Run page"
+#: The Runs grid without rows: with filters, and without; the Cases list on an empty store.
+NO_MATCH = "no runs match the filters ({}): clear them in the column menus"
+NO_RUNS_STORED = (
+    "no runs stored yet: solve, fit or design a case on the Run page (or run `make demo`)"
+)
+NO_STORED_CASES = (
+    "no saved or stored cases yet: the list holds the shipped case files; edit one and "
+    "save it as a new case, or run it on the Run page"
+)
 NOTHING_TO_DRAW = (
     "nothing to draw: the chosen runs store no time histories (a robustness study's results "
     "are on the Laws page)"

@@ -79,20 +79,42 @@ def verdict_text(verdict: str | None, verdicts: Mapping | None, status: str) -> 
     return f"{word} · {name} {entry['margin']:+.3g}{unit}"
 
 
+def request_state(request: Mapping) -> dict[str, str]:
+    """The address keys of an AG Grid request's sort ("sort", "order") and exact-value
+    filters (``FILTERABLE``'s store names), for the Runs page's URL."""
+    state = {}
+    sort = (request.get("sortModel") or [None])[0]
+    if sort and sort.get("colId") in SORTABLE and sort.get("sort") in ("asc", "desc"):
+        state.update(sort=sort["colId"], order=sort["sort"])
+    for column, spec in (request.get("filterModel") or {}).items():
+        if column in FILTERABLE and spec.get("filter"):
+            state[FILTERABLE[column]] = str(spec["filter"])
+    return state
+
+
+def grid_state(query: Mapping[str, str]) -> tuple[dict[str, str], dict[str, dict]]:
+    """The inverse of :func:`request_state`: from address keys, the sort ({column: "asc"|
+    "desc"}; empty for the default, newest first) and the AG Grid filter model."""
+    column, order = query.get("sort"), query.get("order", "asc")
+    sort = {column: order} if column in SORTABLE and order in ("asc", "desc") else {}
+    model = {
+        column: {"filterType": "text", "type": "equals", "filter": str(query[key])}
+        for column, key in FILTERABLE.items()
+        if query.get(key)
+    }
+    return sort, model
+
+
 def runs_block(request: dict, store=None) -> dict:
     """The rows ``startRow``..``endRow`` of an AG Grid request, sorted and filtered by the store."""
     store = store or get_store()
-    sort = (request.get("sortModel") or [{"colId": "created", "sort": "desc"}])[0]
-    order = sort["colId"] if sort["colId"] in SORTABLE else "created"
-    filters = {"kind": None, "status": None, "case": None}
-    for column, spec in (request.get("filterModel") or {}).items():
-        if column in FILTERABLE and spec.get("filter"):
-            filters[FILTERABLE[column]] = str(spec["filter"])
+    state = request_state(request)
+    order = state.pop("sort", "created")
+    descending = state.pop("order", "desc") == "desc"
+    filters = {key: state.get(key) for key in FILTERABLE.values()}
     start = int(request.get("startRow") or 0)
     size = max(1, int(request.get("endRow") or start + PAGE_SIZE) - start)
-    frame = store.query(
-        **filters, limit=size, offset=start, order_by=order, descending=sort["sort"] == "desc"
-    )
+    frame = store.query(**filters, limit=size, offset=start, order_by=order, descending=descending)
     frame = labelled_rows(frame, store)
     frame["verdict"] = [
         verdict_text(row.verdict, row.verdicts, row.status) for row in frame.itertuples()

@@ -1,11 +1,14 @@
 """Cases: choose a case file, a saved or stored case or an upload; edit it with messages beside
 each field, each field with its schema unit and help (:mod:`app.case_schema`), closed sets as
 drop-downs; read its problem as equations; save the edited case under a new name or download it
-as TOML.  The edited case becomes the session's current case.  Each edit is validated off the
+as TOML.  The edited case becomes the session's current case; the chosen case is kept in the
+address (``/?case=cases/web-case1.toml``), its edits in the session.  Each edit is validated off the
 request thread within a budget (:mod:`app.validation`); meanwhile the status says
 "validating…" (the callbacks' ``running``)."""
 
 from __future__ import annotations
+
+from urllib.parse import urlencode
 
 import dash
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html, no_update
@@ -16,6 +19,7 @@ from workbench.numbers import case_json
 from .. import casework
 from ..equations import Bold, Code, Math, Piece, case_equations
 from ..labels import shipped_cases
+from ..layout import NO_STORED_CASES, URL, notice
 from ..mathml import to_mathml
 from ..store_access import get_store
 
@@ -57,6 +61,14 @@ def _case_options() -> list[dict[str, str]]:
     return files + _saved_options() + _stored_options()
 
 
+def _list_notice(options: list[dict[str, str]]) -> html.P | None:
+    """What to do while the list holds the shipped files only."""
+    shipped = set(casework.catalogue())
+    if any(option["value"] not in shipped for option in options):
+        return None
+    return notice(NO_STORED_CASES, "case-list-notice")
+
+
 def _keeping() -> html.Div:
     """Save the edited case under a new name, or download it as TOML."""
     return html.Div(
@@ -72,7 +84,10 @@ def _keeping() -> html.Div:
     )
 
 
-def layout(**_query) -> html.Div:
+def layout(**query) -> html.Div:
+    options = _case_options()
+    asked = query.get("case")
+    chosen = asked if any(option["value"] == asked for option in options) else DEFAULT_CASE
     return html.Div(
         [
             html.H2("Cases"),
@@ -85,12 +100,13 @@ def layout(**_query) -> html.Div:
                                     html.Label("Case"),
                                     dcc.Dropdown(
                                         id="case-choice",
-                                        options=_case_options(),
-                                        value=DEFAULT_CASE,
+                                        options=options,
+                                        value=chosen,
                                         clearable=False,
                                         persistence=True,
                                         persistence_type="session",
                                     ),
+                                    _list_notice(options),
                                     # no max_size here: the browser would drop a larger file
                                     # without a word; parse_upload says it is too large
                                     dcc.Upload(
@@ -248,6 +264,16 @@ def load_case(label, contents, filename, current):
     error = casework.validate_case(data)
     form, status = _form(data), _status(data, error, True)
     return form, status, _current(label, data, error), _equations(data)
+
+
+@callback(
+    Output(URL, "search", allow_duplicate=True),
+    Input("case-choice", "value"),
+    prevent_initial_call="initial_duplicate",
+)
+def choice_to_url(label):
+    """The chosen case (a file, a saved or a stored case) in the address (``?case=``)."""
+    return "?" + urlencode({"case": label}) if label else ""
 
 
 @callback(

@@ -5,18 +5,23 @@ fields with their defaults (:mod:`app.job_forms`), an "Advanced (JSON)" box over
 
 ``/run?solve=ID`` is "fit or design a law to this solve": the stored solve's case becomes the
 current case, the design kind is chosen and ``solve_run_id`` is filled in with the solve's id.
+The chosen kind is kept in the address (``/run?kind=fit``); the case is the session's.
 """
 
 from __future__ import annotations
+
+from urllib.parse import urlencode
 
 import dash
 from dash import ALL, Input, Output, State, callback, dcc, html, no_update
 
 from workbench.errors import InputError
+from workbench.store.record import RUN_KINDS
 
 from ..casework import run_kinds, validate_case
 from ..job_forms import FIELD, job_options, options_form
 from ..launch import launch_controls, register_launcher
+from ..layout import URL
 from ..store_access import get_store
 from .cases import STORED_PREFIX
 from .cases import _current as current_case
@@ -26,9 +31,9 @@ SOLVE_KIND = "design"
 ADVANCED_HINT = "A JSON object; its keys override the fields above (tables such as closed_loop)."
 
 
-def layout(solve: str | None = None, **_query) -> html.Div:
+def layout(solve: str | None = None, kind: str | None = None, **_query) -> html.Div:
     solve_id, solve_message = stored_solve(solve)
-    kind = SOLVE_KIND if solve_id else None
+    kind = SOLVE_KIND if solve_id else (kind if kind in RUN_KINDS else None)
     prefill = {"solve_run_id": solve_id} if solve_id else {}
     return html.Div(
         [
@@ -120,6 +125,18 @@ def show_options(kind, solve):
     if not kind:
         return options_hint(kind), []
     return options_hint(kind), options_form(kind, {"solve_run_id": solve} if solve else {})
+
+
+@callback(
+    Output(URL, "search", allow_duplicate=True),
+    Input("run-kind", "value"),
+    State("run-solve", "data"),
+    prevent_initial_call="initial_duplicate",
+)
+def kind_to_url(kind, solve):
+    """The chosen kind (and the solve it designs to) in the address."""
+    query = {key: value for key, value in (("solve", solve), ("kind", kind)) if value}
+    return "?" + urlencode(query) if query else ""
 
 
 @callback(

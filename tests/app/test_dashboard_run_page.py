@@ -89,6 +89,11 @@ def test_a_web_ocp_case_offers_its_kinds_and_their_defaults(browser):
             assert help_text.text == field.help
     choose_kind(browser, "fit")
     screenshot(browser, "run")
+    wait_until(lambda: browser.driver.current_url.endswith("/run?kind=fit"))
+    browser.driver.get(browser.server_url + "/run?kind=robust")  # the session keeps the case
+    browser.wait_for_contains_text("#run-options-hint", "robust options", timeout=PATIENCE)
+    checked = browser.driver.find_element(By.CSS_SELECTOR, "#run-kind input:checked")
+    assert checked.get_attribute("value") == "robust"
     assert browser.get_logs() == []
 
 
