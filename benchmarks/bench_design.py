@@ -10,12 +10,15 @@ Web case 1 is solved once first (not timed).  Then:
 3. The robust design of the modified MK-law with 1,000 samples, p = 0.95: target under 2 min.
    Baseline: one 1,000-sample Monte-Carlo of the nominal design.
 
+The machine's load average is printed at the start and the end (the machine is shared).
+
 Run: .venv/bin/python benchmarks/bench_design.py [--samples 1000] [--skip-fe] [--skip-robust]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
@@ -30,6 +33,10 @@ from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[1] / "problems" / "cases"
 FAMILIES = ("mk-power", "mk-modified")
+
+
+def print_load() -> None:
+    print("load average (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
 
 
 def _timed(function):
@@ -86,6 +93,12 @@ def robust_benchmark(reference, design, req, samples: int):
         f"3. robust design of {design.law}, {samples} samples, p = 0.95: {seconds:.1f} s "
         f"(target 120 s), {len(outcome.steps)} designs: {outcome.status}, {outcome.message}"
     )
+    for step in outcome.steps:
+        run = "screened out" if step.report is None else f"lower bound {step.lower_bound:.3f}"
+        print(
+            f"   ρ = {step.share:.4g}: {step.early_failures} early failures "
+            f"(bound at most {step.lower_bound_at_most:.3f}), {run}"
+        )
     print(
         f"   baseline: one Monte-Carlo of the nominal design {one:.1f} s "
         f"(success {nominal.success_rate:.1%}) -> ratio {seconds / one:.2f}"
@@ -98,6 +111,7 @@ def main() -> None:
     parser.add_argument("--skip-fe", action="store_true")
     parser.add_argument("--skip-robust", action="store_true")
     args = parser.parse_args()
+    print_load()
     case = read_toml(CASES / "web-case1.toml")
     req = case_requirements(case)
     solve_seconds, reference = _timed(lambda: reference_from_case(case, "web-case1.toml"))
@@ -111,6 +125,7 @@ def main() -> None:
         fe_benchmark(reference, modified)
     if not args.skip_robust:
         robust_benchmark(reference, modified, req, args.samples)
+    print_load()
 
 
 if __name__ == "__main__":

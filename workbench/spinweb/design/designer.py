@@ -49,9 +49,9 @@ Progress = Callable[[float, str], None] | None
 #: Largest step [s] of the confirming simulation: fine enough to resolve the hub's dip below
 #: ω_min between output samples (the verdict takes min ω over the samples).
 CONFIRM_MAX_STEP = 0.05
-#: IPOPT iterations allowed from the nominal start before the design restarts inside ω ≥ ω_min
-#: (a closed-loop OCP that converges from there needs a few hundred).
-NOMINAL_START_ITERATIONS = 600
+#: IPOPT iterations allowed from the first start before the design restarts from the other one
+#: (a closed-loop OCP that converges needs a few hundred).
+FIRST_START_ITERATIONS = 600
 Objective = Literal["effort", "closeness"]
 
 
@@ -283,9 +283,12 @@ class Designer:
         timings: dict[str, float] = {}
         started = time.perf_counter()
         tell(progress, 0.05, f"{self.family.key}: simulated start")
-        start = self.start()
+        nominal = self.start()
         if not self.options.enforce_requirements:
-            return self.unconstrained(start, previous, progress)
+            return self.unconstrained(nominal, previous, progress)
+        # a warm start brings its own guess; else start inside ω ≥ ω_min, which spares IPOPT a
+        # restoration phase (from the nominal start, case 1's modified MK-law is lost)
+        start = nominal if previous is not None else self.start(within_omega_min=True)
         result: DesignResult | None = None
         retried = False
         aimed = self.req.tightened(self.options.backoff)
@@ -295,13 +298,14 @@ class Designer:
                 0.1 + 0.6 * round_ / self.options.rounds,
                 f"closed-loop OCP, round {round_ + 1}",
             )
-            first_try = NOMINAL_START_ITERATIONS if result is None and not retried else None
+            first_try = FIRST_START_ITERATIONS if result is None and not retried else None
             solution = self.solve(
                 self.ocp(aimed), self.options.objective, start, previous, max_iterations=first_try
             )
             if not solution.success and result is None and not retried:
-                # lost from the nominal start: once more from a start inside ω ≥ ω_min
-                start, previous, retried = self.start(within_omega_min=True), None, True
+                # lost from the first start: once more, cold, from the other one
+                other = nominal if start is not nominal else self.start(within_omega_min=True)
+                start, previous, retried = other, None, True
                 solution = self.solve(self.ocp(aimed), self.options.objective, start, None)
             if not solution.success:
                 break
