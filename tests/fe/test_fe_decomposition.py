@@ -71,6 +71,9 @@ def test_each_step_keeps_angular_momentum_and_energy(rows, number):
     assert row.energy.error < 1e-3
     assert row.energy.dissipated > -1e-3 * row.energy.initial_energy
     assert row.energy.largest_debt < 1e-2 * row.energy.initial_energy  # no spurious energy
+    # workbench fe's own figures, from the history in memory, equal those of the stored one
+    assert row.summary["energy_error"] == pytest.approx(row.energy.error, rel=1e-9)
+    assert row.summary["largest_debt"] == pytest.approx(row.energy.largest_debt, rel=1e-9)
     assert float(row.history.t.iloc[-1]) > T_END - 0.05  # the last history row
 
 

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from workbench.spinweb.fe.energy import energy_balance
 from workbench.spinweb.fe.simulate import FEResult, simulate, time_step
 from workbench.spinweb.fe.torque_codes import compile_law
 
@@ -15,10 +16,12 @@ if TYPE_CHECKING:  # FECase.run calls run_case
 
 
 def summarise(result: FEResult) -> dict:
-    """The figures ``workbench fe --json`` prints."""
+    """The figures ``workbench fe --json`` prints, the energy balance's among them
+    (:mod:`.energy`: ``energy_error``, ``dissipated``, ``largest_debt``)."""
     h = result.history
     h0 = float(h.angular_momentum.iloc[0])
     balance = h.angular_momentum - h0 - h.torque_impulse
+    balance_figures = energy_balance(h).figures()
     return {
         "status": result.status,
         "message": result.message,
@@ -32,6 +35,7 @@ def summarise(result: FEResult) -> dict:
         "angular_momentum_error": float(np.abs(balance).max() / abs(h0)) if h0 else float("nan"),
         "max_tension": float(h.max_tension.max()),
         "tip_radius_final": float(h.tip_radius.iloc[-1]),
+        **{k: balance_figures[k] for k in ("energy_error", "dissipated", "largest_debt")},
     }
 
 
