@@ -117,6 +117,15 @@ def axis_title(quantity: str) -> str:
     return QUANTITIES[quantity][1] if quantity in QUANTITIES else f"{quantity} [case units]"
 
 
+def hover_template(title: str) -> str:
+    """Hover text with units from an axis title: "t = 12.5 s, ω = 0.93 rad/s" from
+    "ω [rad/s]" (the run's label as the hover box's name)."""
+    symbol, _, unit = title.partition(" [")
+    unit = unit.rstrip("]")
+    unit = "" if unit in ("", "-") else f" {unit}"
+    return f"t = %{{x:.5g}} s, {symbol} = %{{y:.6g}}{unit}<extra>%{{fullData.name}}</extra>"
+
+
 def short_id(record) -> str:
     return str(record.run_id)[:8]
 
@@ -241,6 +250,7 @@ def overlay_figure(
                     "yaxis": f"y{suffix}",
                     "line": history["line"],
                     "name": history["name"],
+                    "hovertemplate": hover_template(axis_title(quantity)),
                     "legendgroup": history["group"],
                     "showlegend": not shown,
                 }

@@ -29,7 +29,8 @@ from pathlib import Path
 from rich.console import Console
 from rich.progress import track
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "app"))
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT), str(ROOT / "tests" / "app")]  # the seed imports tests.small_studies
 
 import dashboard_seed  # noqa: E402  (shared with the browser tests)
 import page_timing  # noqa: E402

@@ -27,16 +27,16 @@ from ..figures import (
     LAYOUT,
     figure_name,
     graph_config,
+    hover_template,
     overlay_figure,
     stacked_axes,
 )
 from ..labels import distinct, run_label
-from ..layout import URL, run_picker, runs_search, split_ids, table
+from ..layout import NO_RUNS, URL, run_picker, runs_search, split_ids, table
 from ..records import load_records
 from ..verdicts import badge
 
 STATES = ("omega", "alpha", "L", "torque")
-NO_RUNS = "no runs chosen: tick runs on the Runs page, or solve a case on the Run page"
 
 
 def layout(runs: str | None = None, ref: str | None = None, **_query) -> html.Div:
@@ -95,6 +95,7 @@ def difference_figure(reference, records, name: str) -> dcc.Graph | None:
                         "xaxis": f"x{suffix}",
                         "yaxis": f"y{suffix}",
                         "name": labels[index],
+                        "hovertemplate": hover_template(difference_title(quantity)),
                         "legendgroup": str(record.run_id),
                         "showlegend": row == 1,
                         "line": {"color": COLORS[index % len(COLORS)]},

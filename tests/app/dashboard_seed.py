@@ -11,6 +11,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+from tests.small_studies import SMALL_ROBUSTNESS, SMALL_SAMPLES
 from workbench.jobs import run_job
 from workbench.store import RunRecord, open_store
 
@@ -42,17 +43,7 @@ SPOOL_CASE = {
     "simulation": {"t_end": 400.0},
 }
 #: A small robustness study of web-mk's own MK-law (seconds instead of minutes).
-ROBUST_OPTIONS = {
-    "law": "mk",
-    "samples": 16,
-    "robustness": {
-        "margin_samples": 4,
-        "delay_grid": [0.0, 1.0, 2.0],
-        "scale_grid": [0.5, 1.0, 2.0],
-        "workers": 1,
-        "step": 0.05,
-    },
-}
+ROBUST_OPTIONS = {"law": "mk", "samples": SMALL_SAMPLES, "robustness": SMALL_ROBUSTNESS}
 
 
 def fit_record() -> RunRecord:

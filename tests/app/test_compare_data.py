@@ -24,7 +24,15 @@ from app.compare_data import (
     rows_csv,
 )
 from app.downloads import trajectories_csv, trajectories_download, trajectory_file_name
-from app.figures import OPTIMAL_LINE, figure_name, graph_config, overlay_histories
+from app.figures import (
+    OPTIMAL_LINE,
+    QUANTITIES,
+    figure_name,
+    graph_config,
+    hover_template,
+    overlay_figure,
+    overlay_histories,
+)
 from app.layout import PAGES, keep_runs_in_links, runs_search
 from workbench.store import open_store
 
@@ -117,7 +125,10 @@ def test_trajectory_csv_reads_back_as_the_stored_histories(records):
             part = read[read["history"] == history].reset_index(drop=True)
             for column in frame.columns:
                 if pd.api.types.is_numeric_dtype(frame[column]):
-                    assert np.allclose(part[column], frame[column], rtol=1e-12, atol=0)
+                    kept = np.allclose(
+                        part[column], frame[column], rtol=1e-12, atol=0, equal_nan=True
+                    )
+                    assert kept, (name, history, column)  # NaN where the run has no value
 
 
 def test_several_runs_download_as_a_zip_of_one_csv_each(records):
@@ -170,3 +181,16 @@ def test_the_optimal_solution_is_drawn_once_and_not_beside_its_solve(records):
     joined.trajectories = {"coil-off": optimal_frame[: half + 1], "straight": optimal_frame[half:]}
     beside = overlay_histories([joined, design])
     assert [h for h in beside if h["line"] == OPTIMAL_LINE] == []
+
+
+def test_hover_text_gives_each_value_with_its_unit(records):
+    """Every overlay trace's hover names the axis's symbol and unit ("ω = … rad/s")."""
+    figure = overlay_figure([records["design"], records["demo-solve"]], ("omega", "torque"))
+    titles = {"y": QUANTITIES["omega"][1], "y2": QUANTITIES["torque"][1]}
+    for trace in figure.data:
+        symbol, unit = titles[trace.yaxis].removesuffix("]").split(" [")
+        assert trace.hovertemplate.startswith(f"t = %{{x:.5g}} s, {symbol} = %{{y:.6g}} {unit}")
+    assert (
+        hover_template("ratio [-]")
+        == "t = %{x:.5g} s, ratio = %{y:.6g}<extra>%{fullData.name}</extra>"
+    )

@@ -56,6 +56,25 @@ def downloaded(duo, name: str, click: str):
     return target
 
 
+def assert_csv_holds_the_stored_histories(text: str, record, histories: tuple[str, ...]) -> None:
+    """A downloaded trajectory CSV holds ``histories`` of the stored ``record``, in that order:
+    numbers to 1e-12, text exactly."""
+    read = pd.read_csv(io.StringIO(text))
+    assert list(dict.fromkeys(read["history"])) == list(histories)
+    for history in histories:
+        stored = record.trajectories[history]
+        part = read[read["history"] == history].reset_index(drop=True)
+        assert len(part) == len(stored)
+        for name in stored.columns:
+            if pd.api.types.is_numeric_dtype(stored[name]):
+                close = np.allclose(
+                    part[name], stored[name], rtol=1e-12, atol=1e-12, equal_nan=True
+                )
+                assert close, name
+            else:
+                assert list(part[name]) == list(stored[name])
+
+
 def test_compare_table_and_difference_plot_show_the_stored_runs(browser, seeded):
     url, ids = seeded
     design, solve = load(url, ids["design"], ids["demo-solve"])
@@ -140,17 +159,7 @@ def test_downloaded_trajectory_csv_is_the_stored_histories(browser, seeded, page
     else:
         target = downloaded(browser, "trajectories-2-runs.zip", "#compare-trajectories-button")
         text = zipfile.ZipFile(target).read(trajectory_file_name(record)).decode()
-    read = pd.read_csv(io.StringIO(text))
-    assert list(dict.fromkeys(read["history"])) == ["closed_loop", "optimal"]
-    for history in ("closed_loop", "optimal"):
-        stored = record.trajectories[history]
-        part = read[read["history"] == history].reset_index(drop=True)
-        assert len(part) == len(stored)
-        for name in stored.columns:
-            if pd.api.types.is_numeric_dtype(stored[name]):
-                assert np.allclose(part[name], stored[name], rtol=1e-12, atol=1e-12), name
-            else:
-                assert list(part[name]) == list(stored[name])
+    assert_csv_holds_the_stored_histories(text, record, ("closed_loop", "optimal"))
     assert browser.get_logs() == []
 
 

@@ -6,14 +6,12 @@ the store."""
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 import pandas as pd
 from conftest import PATIENCE, screenshot
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
-from test_dashboard_compare import downloaded, load
+from test_dashboard_compare import assert_csv_holds_the_stored_histories, downloaded, load
 from test_dashboard_workflows import choose_case, figure_data, open_page, wait_until
 
 from app.compare_data import MISSING, column_labels
@@ -119,12 +117,5 @@ def test_solve_design_two_laws_compare_and_take_the_results_away(browser, seeded
     text = downloaded(
         browser, trajectory_file_name(modified), "#laws-trajectories-button"
     ).read_text()
-    read = pd.read_csv(io.StringIO(text))
-    for history in ("closed_loop", "optimal"):
-        stored = modified.trajectories[history]
-        part = read[read["history"] == history].reset_index(drop=True)
-        assert len(part) == len(stored)
-        for column in stored.columns:
-            if pd.api.types.is_numeric_dtype(stored[column]):
-                assert np.allclose(part[column], stored[column], rtol=1e-12, atol=1e-12), column
+    assert_csv_holds_the_stored_histories(text, modified, ("closed_loop", "optimal"))
     assert browser.get_logs() == []

@@ -9,24 +9,15 @@ from pathlib import Path
 
 import pytest
 
+from tests.small_studies import SMALL_ROBUSTNESS, SMALL_SAMPLES
 from workbench.jobs import run_job
 
 pytestmark = pytest.mark.slow
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
 WEB_CASE = CASES / "web-case1.toml"
-#: A small Monte-Carlo (as tests/app/dashboard_seed.py's): 16 samples and a 3 × 3 margin grid.
-SMALL_ROBUST = {
-    "samples": 16,
-    "mode": "curve",
-    "robustness": {
-        "margin_samples": 4,
-        "delay_grid": [0.0, 1.0, 2.0],
-        "scale_grid": [0.5, 1.0, 2.0],
-        "workers": 1,
-        "step": 0.05,
-    },
-}
+#: A small Monte-Carlo (tests/small_studies.py, as the dashboard seed's).
+SMALL_ROBUST = {"samples": SMALL_SAMPLES, "mode": "curve", "robustness": SMALL_ROBUSTNESS}
 
 
 def small_fe_case() -> dict:
