@@ -16,7 +16,11 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
-from workbench.spinweb.parameters import WebParameters, web_parameters_from_table
+from workbench.spinweb.parameters import (
+    WebParameters,
+    pattern_of_case,
+    web_parameters_from_table,
+)
 
 #: Columns of the "optimal" trajectory of a fit record (:func:`.pipeline.fit_record`).
 HUB_STATES = ("omega", "alpha", "alpha_dot")
@@ -127,8 +131,7 @@ def from_solution(
 
 def parameters_of_case(case: Mapping[str, Any]) -> WebParameters:
     """The WebParameters of a parsed case dict (its [parameters] and [model].pattern)."""
-    pattern = case.get("model", {}).get("pattern", "star")
-    return web_parameters_from_table(case.get("parameters", {}), pattern=pattern)
+    return web_parameters_from_table(case.get("parameters", {}), pattern=pattern_of_case(case))
 
 
 def from_record(record: Any) -> ReferenceTrajectory:
