@@ -66,9 +66,6 @@ class DesignOptions(BaseModel):
     confirm_rtol: float = Field(1e-10, gt=0, lt=1e-3, description="event-simulation rtol")
     mesh_tol: float = Field(1e-5, gt=0, lt=1e-2, description="LGL mesh error tolerance")
     max_mesh_iterations: int = Field(8, ge=1, le=30)
-    #: True: each solve starts on its warm start's final mesh, not the OCP's first one (a
-    #: neighbouring design, or the previous round): fewer mesh passes.
-    mesh_from_previous: bool = False
     #: False: the requirements are dropped from the OCP (every slack free at no cost) and only
     #: judged afterwards: how close the family can come at all (thesis Fig. 4.6).
     enforce_requirements: bool = True
@@ -177,7 +174,6 @@ class Designer:
         self.solve_options = SolveOptions(
             mesh_tol=self.options.mesh_tol,
             max_mesh_iterations=self.options.max_mesh_iterations,
-            mesh_from_previous=self.options.mesh_from_previous,
         )
 
     # -- pieces ----------------------------------------------------------------------------------

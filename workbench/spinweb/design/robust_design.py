@@ -11,8 +11,13 @@ step uses the same samples (one seed), so the rates of two steps differ only by 
 Each step's Monte-Carlo is first screened up to twice the design's straightening time, where
 the hub's dip and any reversal happen (:func:`~.robustness.early_failures`): the samples that
 fail there fail the full run too, so where they alone put the Wilson bound below p the step
-fails without its runs to t_f.  Each tightened design starts from the previous step's solution
-and final mesh (``mesh_from_previous``).
+fails without its runs to t_f.
+
+Each design is cold (from its own start inside ω ≥ ω_min), so a step is the design of
+``workbench design`` with the tightened limits, whatever the search tried before.  Measured on
+web case 1's modified MK-law: 4.4–7.7 s each; warm from the previous step's solution and mesh,
+3.7–6.2 s, but 44 s from ρ = 0.08 to 0.16, where IPOPT's near-optimal start (μ₀ = 1e-5) on the
+old point, infeasible for the new limits, crawled through 115 iterations and a restoration.
 """
 
 from __future__ import annotations
@@ -172,17 +177,12 @@ def robust_design(
         margin_samples=1,
     )
     outcome = RobustDesign(options.probability, options.samples)
-    tightened = (design_options or DesignOptions()).model_copy(update={"mesh_from_previous": True})
-    previous = None
 
     def member(share: float) -> RobustStep:
-        nonlocal previous
         if progress is not None:
             progress(min(0.95, len(outcome.steps) / 8), f"robust design: ρ = {share:.4g}")
-        aimed = req.tightened(share)
-        designer = make_designer(law, reference, aimed, design_options if share == 0 else tightened)
-        design = designer.design(previous=previous).judged_against(req)
-        previous = design.solution or previous
+        designer = make_designer(law, reference, req.tightened(share), design_options)
+        design = designer.design().judged_against(req)
         built = family(law).build(list(design.parameters.values()), reference)
         straight = design.run.straight_time
         until = 2 * straight if straight is not None else req.final_time
