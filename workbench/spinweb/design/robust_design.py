@@ -2,11 +2,12 @@
 
 The nominal design (:mod:`.designer`) sits on its active limits, so a dispersed web (the
 Monte-Carlo of :mod:`.robustness`: inertia, masses, r, ω₀, torque gain, delay, sensor noise)
-fails it about half the time.  Designs with every limit moved inwards by a share ρ
-(:meth:`~workbench.spinweb.requirements.Requirements.tightened`) form a one-parameter family
-whose ∫M² grows with ρ; the robust design is the one with the smallest ρ whose success rate has
-a lower 95 % Wilson bound ≥ p, found by doubling ρ until a design passes, then bisecting.  Every
-step uses the same samples (one seed), so the rates of two steps differ only by the law.
+fails it in most samples (web case 1's modified MK-law: 91 % of 1,000).  Designs with every
+limit moved inwards by a share ρ (:meth:`~workbench.spinweb.requirements.Requirements.tightened`)
+form a one-parameter family whose ∫M² grows with ρ; the robust design is the one with the
+smallest ρ whose success rate has a lower 95 % Wilson bound ≥ p, found by doubling ρ until a
+design passes, then bisecting.  Every step uses the same samples (one seed), so the rates of
+two steps differ only by the law.
 
 Each step's Monte-Carlo is first screened up to twice the design's straightening time, where
 the hub's dip and any reversal happen (:func:`~.robustness.early_failures`): the samples that
