@@ -194,9 +194,9 @@ def web_parameters_from_table(
 
 def pattern_of_case(case: Mapping[str, Any]) -> str:
     """The ``[model].pattern`` of a parsed case, for the jobs that build its web from the tables
-    alone (fit, design, robust and their requirements).  A case whose a(L), b(L) come from an FE
-    mesh (``calibrate_from_fe``, read by simulate and fe) is refused there rather than run with
-    the pattern's."""
+    alone (robust; fit and design take web OCP cases, which have no calibration).  A case whose
+    a(L), b(L) come from an FE mesh (``calibrate_from_fe``, read by simulate and fe) is refused
+    there rather than run with the pattern's."""
     model = case.get("model") or {}
     if model.get("calibrate_from_fe") is not None:
         raise InputError(

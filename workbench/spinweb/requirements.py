@@ -27,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from workbench.errors import InputError
 from workbench.results import Verdict
 
-from .parameters import WebParameters, pattern_of_case, web_parameters_from_table
+from .parameters import WebParameters, web_parameters_from_table
 from .spool_locked import deployment_time
 
 #: A margin counts as met down to this share of the limit's scale: the accuracy of the LGL
@@ -166,9 +166,11 @@ def requirements_from_table(
 
 
 def case_requirements(case: Mapping[str, Any]) -> Requirements:
-    """The requirements of a parsed case (web OCP, spool, physics or FE case file)."""
-    table = case.get("parameters", {})
-    parameters = web_parameters_from_table(table, pattern=pattern_of_case(case))
+    """The requirements of a parsed case (web OCP, spool, physics or FE case file); their
+    defaults (ω_min, ω_f, M_max, t_f) do not depend on a(L), b(L), so a case calibrated from
+    an FE mesh (``calibrate_from_fe``) is judged by the same requirements."""
+    pattern = case.get("model", {}).get("pattern", "star")
+    parameters = web_parameters_from_table(case.get("parameters", {}), pattern=pattern)
     return requirements_from_table(case.get("requirements"), parameters)
 
 
