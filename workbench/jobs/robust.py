@@ -227,11 +227,13 @@ def execute(
 
 
 def success_verdict(report: RobustnessReport, target: float) -> RequirementVerdict:
-    """The robust run's one requirement: the 95 % Wilson lower bound of its success rate ≥ p."""
+    """The robust run's one requirement: the 95 % Wilson lower bound of its success rate ≥ p
+    (passed as the report's own status says: :func:`~.robustness.run_robustness` judges it)."""
     low = float(report.ci95[0])
     description = "P(every requirement met) ≥ p, by the 95 % Wilson lower bound"
+    passed = report.status == report.success_status
     return RequirementVerdict(
-        "success_probability", description, "1", low, target, low - target, low >= target
+        "success_probability", description, "1", low, target, low - target, passed
     )
 
 
