@@ -71,6 +71,11 @@ def fe_benchmark(reference, design):
         f"2. {design.law} corrected on the FE web: {seconds:.1f} s (target 180 s), "
         f"{len(correction.runs)} FE runs: {correction.message}"
     )
+    for run in correction.runs:
+        print(
+            f"   FE run {run.parameters}: ω(t_f) = {run.omega_final:.4f} rad/s, "
+            f"min ω = {run.omega_min:.4f} rad/s, {run.verdicts.status}"
+        )
     summary = correction.summary()
     print(
         f"   analytical {summary['analytical_parameters']} -> FE-corrected "

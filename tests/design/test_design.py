@@ -123,9 +123,10 @@ def test_design_command_exits_1_on_fail_with_the_binding_in_json(tmp_path):
 
 def test_the_fe_correction_ends_with_an_fe_run_that_passes(optimum, designs):
     """The modified MK-law designed on the analytical model ends about 9 % low on the FE web
-    (fe-arms.toml, run to t_f = 200 s); the secant on the analytical final rate moves its set
-    point until the FE web ends within 1 % of ω_f (measured: 0.861, 0.917, 0.903, 0.958, 0.970,
-    0.942 rad/s: the FE final rate is not monotone in the set point)."""
+    (fe-arms.toml, run to t_f = 200 s); rounds of two candidates about the root of the line
+    fitted to the (analytical, FE) final rates move its set point until the FE web ends within
+    1 % of ω_f (measured: 0.861; 0.927, 0.894; 0.960, 0.968; 0.919, 0.960; 0.964, 0.944 rad/s:
+    the FE final rate scatters about its trend)."""
     from workbench.spinweb.design.fe_correction import correct_on_fe
 
     _, reference = optimum["web-case1"]

@@ -3,21 +3,27 @@
 The designed law drives the FE web of an FE case (its folded web and mesh, the law replaced)
 to the requirements' t_f, and the FE history is judged against the same requirements (the arm
 angle is not in the FE history: those requirements stay with the analytical run).  Where the FE
-run fails, the design is redone on the analytical model aimed at a corrected final rate: a
-secant on x ↦ y(x), x the analytical closed loop's ω(t_f) and y the FE web's, solved for
-y = ω_f (the first step assumes slope 1, i.e. moves the target by the FE's shortfall).  The
-redesign's band is a quarter of the case's, so that x lands near its target, and its ω_min is
-raised by the FE's extra dip below the analytical one (:func:`corrected_requirements`).  The
-redesign runs on the FE web again, until the FE run passes or ``max_runs`` FE runs are spent.
+run fails, the design is redone on the analytical model aimed at a corrected final rate: x, the
+analytical closed loop's ω(t_f), is moved so that y(x), the FE web's, reaches ω_f, along the
+least-squares slope of the (x, y) pairs measured so far (slope 1 for the first correction, or
+where they give no rising slope), from the pair whose y came closest to ω_f
+(:func:`correction_targets`).  Each correction round designs ``parallel`` candidates whose
+targets spread across the case's band around that point, and runs them on the FE web at once,
+one thread each (the FE time loop releases the GIL).  The redesigns' band is a quarter of the
+case's, so that x lands near its target, and their ω_min is raised by the FE's extra dip below
+the analytical one (:func:`corrected_requirements`).  Rounds go on until an FE run passes (the
+passing candidate with the least ∫M² is kept, as the last run) or ``max_runs`` FE runs are spent.
 The FE final rate is not monotone in x (the FE arms' swing is chaotic: web case 1's modified law
-on ``fe-arms.toml`` measured y = 0.861, 0.917, 0.903, 0.958, 0.970, 0.942 rad/s), so the secant
-is given :data:`MAX_FE_RUNS` runs.
+on ``fe-arms.toml`` measured y = 0.861, 0.917, 0.903, 0.958, 0.970, 0.942 rad/s one run at a
+time), hence several candidates per round and :data:`MAX_FE_RUNS` runs in all.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Callable, Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -139,7 +145,7 @@ def fe_run(fe_case: Mapping[str, Any], result: DesignResult, req: Requirements) 
 
 
 #: Band of the redesign's final rate, as a share of the case's: narrow, so that the analytical
-#: final rate lands close to the secant's target.
+#: final rate lands close to its target.
 REDESIGN_BAND = 0.25
 #: Largest move of the target final rate in one correction, as a share of ω_f.
 MAX_TARGET_STEP = 0.2
@@ -151,20 +157,32 @@ def final_rate(run: SimulationResult, final_time: float) -> float:
     return float(np.interp(final_time, run.t[keep], run.omega[keep]))
 
 
-def secant_target(omega_f: float, pairs: list[tuple[float, float]]) -> float:
-    """The analytical final rate x whose FE final rate y(x) should be ``omega_f``.
+def correction_targets(
+    omega_f: float, band: float, pairs: list[tuple[float, float]], count: int
+) -> tuple[int, list[float]]:
+    """The analytical final rates x whose FE final rates y(x) should reach ``omega_f``, and the
+    index of the pair whose design the next ones start from (the latest of those closest to
+    ``omega_f``).
 
-    ``pairs``: (x, y) of the FE runs so far.  The secant through the last two; slope 1 for the
-    first step, or where the last two give no rising slope (a law that saturates).
+    ``pairs``: (x, y) of the FE runs so far; ``band``: the case's final-rate tolerance (relative).
+    The least-squares line through the pairs is solved for y = ω_f (with one pair, or where the
+    pairs give no rising slope, a law that saturates: slope 1 from the closest pair); the step
+    from the closest pair is at most :data:`MAX_TARGET_STEP` ω_f.  ``count`` targets spread
+    evenly over ± half the band around that root (one target: the root).  The line, not the
+    closest pair, sets the root because the FE final rate scatters about its trend.
     """
-    x, y = pairs[-1]
-    slope = 1.0
-    if len(pairs) > 1:
-        x_before, y_before = pairs[-2]
-        if abs(x - x_before) > 1e-9 * omega_f and (y - y_before) / (x - x_before) > 0.1:
-            slope = (y - y_before) / (x - x_before)
-    step = np.clip((omega_f - y) / slope, -MAX_TARGET_STEP * omega_f, MAX_TARGET_STEP * omega_f)
-    return float(x + step)
+    misses = [abs(y - omega_f) for _, y in pairs]
+    best = len(pairs) - 1 - int(np.argmin(misses[::-1]))
+    xs, ys = np.array(pairs).T
+    slope, root = 1.0, xs[best] + (omega_f - ys[best])
+    if len(pairs) > 1 and np.ptp(xs) > 1e-9 * omega_f:
+        fitted, intercept = (float(c) for c in np.polyfit(xs, ys, 1))
+        if fitted > 0.1:
+            slope, root = fitted, (omega_f - intercept) / fitted
+    limit = MAX_TARGET_STEP * omega_f
+    root = float(np.clip(root, xs[best] - limit, xs[best] + limit))
+    offsets = np.linspace(-0.5, 0.5, count) if count > 1 else np.zeros(1)
+    return best, [root + float(offset) * band * omega_f / slope for offset in offsets]
 
 
 def corrected_requirements(
@@ -183,8 +201,20 @@ def corrected_requirements(
     )
 
 
-#: FE runs the correction may spend (web case 1's modified law on fe-arms.toml passes in the 6th).
-MAX_FE_RUNS = 6
+#: FE runs the correction may spend (the first design's check, then rounds of ``parallel``).
+MAX_FE_RUNS = 9
+#: Candidates designed and run on the FE web at once in each correction round.
+PARALLEL_CANDIDATES = max(1, min(2, os.cpu_count() or 1))
+
+
+def fe_runs(
+    fe_case: Mapping[str, Any], designs: list[DesignResult], req: Requirements
+) -> list[FERun]:
+    """:func:`fe_run` of each design, one thread each (the compiled FE loop releases the GIL)."""
+    if len(designs) == 1:
+        return [fe_run(fe_case, designs[0], req)]
+    with ThreadPoolExecutor(len(designs)) as pool:
+        return list(pool.map(lambda design: fe_run(fe_case, design, req), designs))
 
 
 def correct_on_fe(
@@ -193,26 +223,44 @@ def correct_on_fe(
     fe_case: str | Path | Mapping[str, Any],
     progress: Progress = None,
     max_runs: int = MAX_FE_RUNS,
+    parallel: int = PARALLEL_CANDIDATES,
 ) -> FECorrection:
     """Check ``design`` (made on ``reference``) on the FE web of ``fe_case`` and correct it
-    there (module doc)."""
+    there, ``parallel`` candidates per round (module doc)."""
     req = design.verdicts.requirements
     fe_case = fe_case_dict(fe_case)
-    current = design
     correction = FECorrection(design, design)
-    pairs: list[tuple[float, float]] = []
-    for index in range(max_runs):
+    tried: list[tuple[DesignResult, FERun]] = []
+    candidates = [design]
+    while True:
+        done = len(correction.runs)
         if progress is not None:
-            progress(index / max_runs, f"FE run {index + 1} of at most {max_runs}")
-        measured = fe_run(fe_case, current, req)
-        correction.runs.append(measured)
-        correction.corrected = current
-        if measured.verdicts.passed or index == max_runs - 1:
+            progress(done / max_runs, f"FE runs {done + 1}–{done + len(candidates)} of {max_runs}")
+        measured = fe_runs(fe_case, candidates, req)
+        tried.extend(zip(candidates, measured, strict=True))
+        passing = [
+            pair for pair in zip(candidates, measured, strict=True) if pair[1].verdicts.passed
+        ]
+        if passing:
+            kept = min(passing, key=lambda pair: pair[0].effort_ratio)
+            others = [run for run in measured if run is not kept[1]]
+            correction.runs.extend([*others, kept[1]])
+            correction.corrected = kept[0]
             break
-        pairs.append((final_rate(current.run, req.final_time), measured.omega_final))
-        target = secant_target(req.omega_f, pairs)
-        moved = corrected_requirements(req, current, measured, target)
-        designer = make_designer(current.law, reference, moved)
-        redesigned = designer.design(previous=current.solution)
-        current = redesigned.judged_against(req)
+        correction.runs.extend(measured)
+        correction.corrected = candidates[-1]
+        left = max_runs - len(correction.runs)
+        if left <= 0:
+            break
+        pairs = [(final_rate(d.run, req.final_time), run.omega_final) for d, run in tried]
+        best, targets = correction_targets(
+            req.omega_f, req.final_omega_tolerance, pairs, min(parallel, left)
+        )
+        base, base_run = tried[best]
+        candidates = [
+            make_designer(base.law, reference, moved)
+            .design(previous=base.solution)
+            .judged_against(req)
+            for moved in (corrected_requirements(req, base, base_run, t) for t in targets)
+        ]
     return correction

@@ -348,7 +348,8 @@ def _copy_state(state, law):
     return copied, TorqueProgram(law.program, law.params, law.memory.copy())
 
 
-@njit(cache=True)
+# nogil: runs in separate threads use separate cores (the FE correction's candidates)
+@njit(cache=True, nogil=True)
 def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end, layout):
     """Integrate n_steps of the :class:`Web` from ``state`` (:class:`LoopState`, advanced in
     place), ``hub`` (:class:`Hub`) under ``law`` (:class:`TorqueProgram`); fills the
