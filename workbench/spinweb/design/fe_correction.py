@@ -203,17 +203,20 @@ def corrected_requirements(
 
 #: FE runs the correction may spend (the first design's check, then rounds of ``parallel``).
 MAX_FE_RUNS = 9
-#: Candidates designed and run on the FE web at once in each correction round.
-PARALLEL_CANDIDATES = max(1, min(2, os.cpu_count() or 1))
+#: Candidates designed and run on the FE web at once in each correction round (fixed, so that
+#: the correction does not depend on the machine; they take one thread per core available).
+PARALLEL_CANDIDATES = 2
 
 
 def fe_runs(
     fe_case: Mapping[str, Any], designs: list[DesignResult], req: Requirements
 ) -> list[FERun]:
-    """:func:`fe_run` of each design, one thread each (the compiled FE loop releases the GIL)."""
-    if len(designs) == 1:
-        return [fe_run(fe_case, designs[0], req)]
-    with ThreadPoolExecutor(len(designs)) as pool:
+    """:func:`fe_run` of each design, one thread each (the compiled FE loop releases the GIL);
+    one after the other where the case's force pass is itself parallel (``[fe] threads`` > 1:
+    numba's thread pool takes one parallel region at a time)."""
+    if len(designs) == 1 or fe_case.get("fe", {}).get("threads", 1) > 1:
+        return [fe_run(fe_case, design, req) for design in designs]
+    with ThreadPoolExecutor(min(len(designs), os.cpu_count() or 1)) as pool:
         return list(pool.map(lambda design: fe_run(fe_case, design, req), designs))
 
 
