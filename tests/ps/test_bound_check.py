@@ -47,6 +47,20 @@ def test_segment_leaving_its_bound_is_split_where_it_leaves_most():
     assert mesh.fractions[1] == pytest.approx(violations[1][0])
 
 
+def test_a_segment_far_from_resolved_also_has_the_larger_piece_of_its_split_halved():
+    """Error 1e4 × tol besides the excursion at τ-fraction ≈ 0.3: pieces [0, s], [s, (s+1)/2],
+    [(s+1)/2, 1] of the same degree; at 1e2 × tol only the split at s."""
+    phase = kinked_phase()
+    violations = phase_violations(phase, np.array([0.0]), np.array([np.inf]))
+    options = SolveOptions()
+    split = violations[1][0]
+    far = refine_mesh(phase, np.array([1e4 * options.mesh_tol]), options, violations=violations)
+    assert far.fractions == pytest.approx((0.0, split, 0.5 * (split + 1.0), 1.0))
+    assert far.degrees == (4, 4, 4)
+    near = refine_mesh(phase, np.array([1e2 * options.mesh_tol]), options, violations=violations)
+    assert near.fractions == pytest.approx((0.0, split, 1.0))
+
+
 def test_a_path_constraint_met_at_the_nodes_is_judged_between_them():
     """The same kinked x as a path constraint 10·x ≥ 0 (no state bound): its excursion is the
     interpolant's dip times 10, relative to max(1, |bound|) = 1, found where the dip is."""

@@ -11,7 +11,8 @@ A smooth one of degree N gets P = ⌈log(e/tol) / log N⌉ more degrees if that 
 ``max_degree``; otherwise it is split into max(⌈(N + P)/6⌉, 2) equal segments of degree 6.
 A segment whose polynomial leaves a state bound between the nodes by more than the tolerance
 (a junction inside it, see :mod:`~workbench.ps.bound_check`) is split where the excursion is
-largest.  Refinement stops when every segment is within tolerance and within its bounds, the
+largest, and where its error is also far above tolerance (``UNRESOLVED``) the larger piece is
+halved as well.  Refinement stops when every segment is within tolerance and within its bounds, the
 re-integration (:mod:`~workbench.ps.verify`) confirms the tolerance and, with ``objective_tol``,
 the objective changed by less than that between the last two passes.  A pass that meets the
 error tolerance but not the others is followed by a confirmation pass on a mesh refined to a
@@ -50,6 +51,10 @@ SPLIT_DEGREE = 6
 #: On web case 1 a torque kink at t = 2.9 s sat in one segment raised from degree 8 to 14 over
 #: five passes with its error going 4.6e-5, 1.7e-5, 2.1e-5, 2.8e-7, 6.9e-6, 1.0e-5.
 STALL_RATIO = 0.1
+#: A segment split at a junction or a bound excursion whose error is over this many tolerances
+#: also has its larger piece halved: on the spool case an excursion near one end of a segment
+#: with error 0.57 (tolerance 1e-6) shaved a tenth off it per pass for four passes.
+UNRESOLVED = 1e3
 #: Variation (relative to the variable's size over the phase) below which a polynomial is flat.
 VARIATION_FLOOR = 1e-6
 
@@ -71,6 +76,17 @@ def segment_tail(phase: PhaseSolution, k: int) -> float:
         if total > VARIATION_FLOOR * size:
             worst = max(worst, coefficients[-2:].sum() / total)
     return worst
+
+
+def split_at_junction(a: float, b: float, at: float, unresolved: bool) -> list[float]:
+    """The right ends of the pieces of segment [a, b] split at ``at`` (kept a tenth of the
+    segment from its ends); an ``unresolved`` segment also has its larger piece halved."""
+    split = min(max(at, a + 0.1 * (b - a)), b - 0.1 * (b - a))
+    if not unresolved:
+        return [split, b]
+    if split - a > b - split:
+        return [0.5 * (a + split), split, b]
+    return [split, 0.5 * (split + b), b]
 
 
 def refine_mesh(
@@ -96,9 +112,9 @@ def refine_mesh(
         junction = junctions is not None and error > tol and junctions[0][k] > 0
         if junction or (violations is not None and violations[0][k] > tol):
             at = junctions[1][k] if junction else violations[1][k]
-            split = min(max(at, a + 0.1 * (b - a)), b - 0.1 * (b - a))
-            fractions.extend([split, b])
-            degrees.extend([degree, degree])
+            pieces = split_at_junction(a, b, at, error > UNRESOLVED * tol)
+            fractions.extend(pieces)
+            degrees.extend([degree] * len(pieces))
             continue
         if error <= tol:
             fractions.append(b)
