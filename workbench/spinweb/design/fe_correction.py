@@ -42,7 +42,7 @@ from workbench.spinweb.requirements import (
     trajectory_of_fe,
 )
 
-from .designer import DesignResult, make_designer
+from .designer import DesignResult, make_designer, tell
 from .families import family
 from .reference import ReferenceTrajectory
 
@@ -208,16 +208,15 @@ MAX_FE_RUNS = 9
 PARALLEL_CANDIDATES = 2
 
 
-def fe_runs(
-    fe_case: Mapping[str, Any], designs: list[DesignResult], req: Requirements
-) -> list[FERun]:
-    """:func:`fe_run` of each design, one thread each (the compiled FE loop releases the GIL);
-    one after the other where the case's force pass is itself parallel (``[fe] threads`` > 1:
-    numba's thread pool takes one parallel region at a time)."""
-    if len(designs) == 1 or fe_case.get("fe", {}).get("threads", 1) > 1:
-        return [fe_run(fe_case, design, req) for design in designs]
-    with ThreadPoolExecutor(min(len(designs), os.cpu_count() or 1)) as pool:
-        return list(pool.map(lambda design: fe_run(fe_case, design, req), designs))
+def in_threads(work: Callable[[Any], Any], items: list, fe_case: Mapping[str, Any]) -> list:
+    """``work`` of each item, one thread each (the compiled FE loop releases the GIL, and so,
+    in part, do the redesigns); one after the other for a single item or where the case's
+    force pass is itself parallel (``[fe] threads`` > 1: numba's thread pool takes one parallel
+    region at a time).  Results in the items' order."""
+    if len(items) == 1 or fe_case.get("fe", {}).get("threads", 1) > 1:
+        return [work(item) for item in items]
+    with ThreadPoolExecutor(min(len(items), os.cpu_count() or 1)) as pool:
+        return list(pool.map(work, items))
 
 
 def correct_on_fe(
@@ -229,29 +228,24 @@ def correct_on_fe(
     parallel: int = PARALLEL_CANDIDATES,
 ) -> FECorrection:
     """Check ``design`` (made on ``reference``) on the FE web of ``fe_case`` and correct it
-    there, ``parallel`` candidates per round (module doc)."""
+    there, ``parallel`` candidates per round, each redesigned and run in its own thread
+    (module doc)."""
     req = design.verdicts.requirements
     fe_case = fe_case_dict(fe_case)
     correction = FECorrection(design, design)
+    tell(progress, 0.0, f"FE run 1 of at most {max_runs}")
+    round_ = [(design, fe_run(fe_case, design, req))]
     tried: list[tuple[DesignResult, FERun]] = []
-    candidates = [design]
     while True:
-        done = len(correction.runs)
-        if progress is not None:
-            progress(done / max_runs, f"FE runs {done + 1}–{done + len(candidates)} of {max_runs}")
-        measured = fe_runs(fe_case, candidates, req)
-        tried.extend(zip(candidates, measured, strict=True))
-        passing = [
-            pair for pair in zip(candidates, measured, strict=True) if pair[1].verdicts.passed
-        ]
+        tried.extend(round_)
+        passing = [pair for pair in round_ if pair[1].verdicts.passed]
         if passing:
             kept = min(passing, key=lambda pair: pair[0].effort_ratio)
-            others = [run for run in measured if run is not kept[1]]
-            correction.runs.extend([*others, kept[1]])
+            correction.runs.extend([run for _, run in round_ if run is not kept[1]] + [kept[1]])
             correction.corrected = kept[0]
             break
-        correction.runs.extend(measured)
-        correction.corrected = candidates[-1]
+        correction.runs.extend(run for _, run in round_)
+        correction.corrected = round_[-1][0]
         left = max_runs - len(correction.runs)
         if left <= 0:
             break
@@ -260,10 +254,14 @@ def correct_on_fe(
             req.omega_f, req.final_omega_tolerance, pairs, min(parallel, left)
         )
         base, base_run = tried[best]
-        candidates = [
-            make_designer(base.law, reference, moved)
-            .design(previous=base.solution)
-            .judged_against(req)
-            for moved in (corrected_requirements(req, base, base_run, t) for t in targets)
-        ]
+        done = len(correction.runs)
+        tell(progress, done / max_runs, f"FE runs {done + 1}–{done + len(targets)} of {max_runs}")
+
+        def candidate(target: float, base=base, base_run=base_run):
+            moved = corrected_requirements(req, base, base_run, target)
+            designer = make_designer(base.law, reference, moved)
+            redesigned = designer.design(previous=base.solution).judged_against(req)
+            return redesigned, fe_run(fe_case, redesigned, req)
+
+        round_ = in_threads(candidate, targets, fe_case)
     return correction
