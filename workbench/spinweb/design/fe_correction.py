@@ -4,15 +4,16 @@ The designed law drives the FE web of an FE case (its folded web and mesh, the l
 to the requirements' t_f, and the FE history is judged against the same requirements (the arm
 angle is not in the FE history: those requirements stay with the analytical run).  Where the FE
 run fails, the design is redone on the analytical model aimed at a corrected final rate: x, the
-analytical closed loop's ω(t_f), is moved so that y(x), the FE web's, reaches ω_f, along the
-least-squares slope of the (x, y) pairs measured so far (slope 1 for the first correction, or
-where they give no rising slope), from the pair whose y came closest to ω_f
-(:func:`correction_targets`).  Each correction round designs ``parallel`` candidates whose
-targets spread across the case's band around that point, and runs them on the FE web at once,
-one thread each (the FE time loop releases the GIL).  The redesigns' band is a quarter of the
-case's, so that x lands near its target, and their ω_min is raised by the FE's extra dip below
-the analytical one (:func:`corrected_requirements`).  Rounds go on until an FE run passes (the
-passing candidate with the least ∫M² is kept, as the last run) or ``max_runs`` FE runs are spent.
+analytical closed loop's ω(t_f), is moved so that y(x), the FE web's, reaches ω_f, at the root of
+the least-squares line through the (x, y) pairs measured so far (slope 1 from the first pair, or
+where they give no rising slope; at most :data:`MAX_TARGET_STEP` ω_f from the pair whose y came
+closest, whose design the redesigns start from: :func:`correction_targets`).  Each correction
+round designs ``parallel`` candidates whose targets straddle that root by half the case's band
+each way, each redesigned and run on the FE web in its own thread (the FE time loop releases
+the GIL).  The redesigns' band is a quarter of the case's, so that x lands near its target, and
+their ω_min is raised by the FE's extra dip below the analytical one
+(:func:`corrected_requirements`).  Rounds go on until an FE run passes (the passing candidate
+with the least ∫M² is kept, as the last run) or ``max_runs`` FE runs are spent.
 The FE final rate is not monotone in x (the FE arms' swing is chaotic: web case 1's modified law
 on ``fe-arms.toml`` measured y = 0.861, 0.917, 0.903, 0.958, 0.970, 0.942 rad/s one run at a
 time), hence several candidates per round and :data:`MAX_FE_RUNS` runs in all.
