@@ -82,6 +82,10 @@ def test_the_cases_choice_reopens_from_its_address(browser):
     assert browser.driver.find_elements(By.ID, "case-list-notice") == []  # the store has runs
 
 
+#: Whether the page's lazily loaded plotly bundle (app/assets/preload_plotly.js) has run.
+PLOTLY_LOADED = "return typeof (window.Plotly || {}).newPlot === 'function'"
+
+
 def test_an_empty_store_says_what_to_do_on_runs_and_cases(browser, tmp_path):
     with served(f"sqlite:///{tmp_path / 'empty.db'}") as (base, _):
         browser.driver.get(f"{base}/runs")
@@ -92,3 +96,8 @@ def test_an_empty_store_says_what_to_do_on_runs_and_cases(browser, tmp_path):
         browser.wait_for_contains_text("#case-list-notice", NO_STORED_CASES, timeout=PATIENCE)
         browser.wait_for_contains_text("#case-status", "is valid", timeout=PATIENCE)
         screenshot(browser, "cases-empty")
+        # Leave the served page only once its plotly bundle has loaded, before the server stops:
+        # a request the stop refuses is logged by the browser and surfaced in the next test.
+        wait_until(lambda: browser.driver.execute_script(PLOTLY_LOADED), timeout=PATIENCE)
+        browser.driver.get("about:blank")
+        assert browser.get_logs() == []
