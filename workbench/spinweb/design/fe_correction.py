@@ -172,9 +172,8 @@ def correction_targets(
     evenly over ± half the band around that root (one target: the root).  The line, not the
     closest pair, sets the root because the FE final rate scatters about its trend.
     """
-    misses = [abs(y - omega_f) for _, y in pairs]
-    best = len(pairs) - 1 - int(np.argmin(misses[::-1]))
     xs, ys = np.array(pairs).T
+    best = len(pairs) - 1 - int(np.argmin(np.abs(ys - omega_f)[::-1]))
     slope, root = 1.0, xs[best] + (omega_f - ys[best])
     if len(pairs) > 1 and np.ptp(xs) > 1e-9 * omega_f:
         fitted, intercept = (float(c) for c in np.polyfit(xs, ys, 1))
@@ -209,12 +208,11 @@ MAX_FE_RUNS = 9
 PARALLEL_CANDIDATES = 2
 
 
-def in_threads(work: Callable[[Any], Any], items: list, fe_case: Mapping[str, Any]) -> list:
+def in_threads(work: Callable[[Any], Any], items: list, serial: bool) -> list:
     """``work`` of each item, one thread each (the compiled FE loop releases the GIL, and so,
-    in part, do the redesigns); one after the other for a single item or where the case's
-    force pass is itself parallel (``[fe] threads`` > 1: numba's thread pool takes one parallel
-    region at a time).  Results in the items' order."""
-    if len(items) == 1 or fe_case.get("fe", {}).get("threads", 1) > 1:
+    in part, do the redesigns); one after the other for a single item or with ``serial``.
+    Results in the items' order."""
+    if len(items) == 1 or serial:
         return [work(item) for item in items]
     with ThreadPoolExecutor(min(len(items), os.cpu_count() or 1)) as pool:
         return list(pool.map(work, items))
@@ -233,6 +231,8 @@ def correct_on_fe(
     (module doc)."""
     req = design.verdicts.requirements
     fe_case = fe_case_dict(fe_case)
+    # a parallel force pass ([fe] threads > 1) runs alone: numba's pool takes one region at a time
+    serial = fe_case.get("fe", {}).get("threads", 1) > 1
     correction = FECorrection(design, design)
     tell(progress, 0.0, f"FE run 1 of at most {max_runs}")
     round_ = [(design, fe_run(fe_case, design, req))]
@@ -264,5 +264,5 @@ def correct_on_fe(
             redesigned = designer.design(previous=base.solution).judged_against(req)
             return redesigned, fe_run(fe_case, redesigned, req)
 
-        round_ = in_threads(candidate, targets, fe_case)
+        round_ = in_threads(candidate, targets, serial)
     return correction
