@@ -38,14 +38,21 @@ SLSQP_LADDER = [(4, 12, 3)]
 TARGETS = {"dymos": 10.0, "pyomo.dae": 3.0}
 ACCURACY = {"dymos": 1e-5, "pyomo.dae": 2e-5}
 TOOLS = ("ours", "pyomo.dae", "dymos radau", "dymos gauss-lobatto", "dymos slsqp")
+#: Our refinement tolerance on the scaled re-integration error when ours is asked for a peer's
+#: accuracy (its ``objective_tol`` is then that accuracy); the reference run keeps the case's 1e-6.
+LOOSE_MESH_TOL = 1e-4
 
 console = Console(stderr=True)
 app = typer.Typer(add_completion=False)
 
 
-def _ours() -> dict:
-    """Our pipeline; adds the mesh passes with their cumulative wall time."""
-    from web_case1 import case1_problem, our_options
+def _ours(accuracy: float | None = None) -> dict:
+    """Our pipeline; adds the mesh passes with their cumulative wall time.  With ``accuracy``,
+    asked for that accuracy instead of the case's: ``mesh_tol`` = :data:`LOOSE_MESH_TOL` and
+    ``objective_tol`` = ``accuracy`` (the pipeline stops once a pass changes J by less)."""
+    from dataclasses import replace
+
+    from web_case1 import case1, our_options
 
     from workbench.ps.solve import solve
 
@@ -60,8 +67,12 @@ def _ours() -> dict:
             f"    ours pass {item.iteration}: {item.nodes} nodes, J = {item.objective:.9g}"
         )
 
-    problem, _ = case1_problem()
-    solution = solve(problem, our_options(), progress=progress)
+    case = case1()  # loaded once: the guess simulation is part of the timing, as for the peers
+    problem = case.problem
+    options = our_options(case)
+    if accuracy is not None:
+        options = replace(options, mesh_tol=LOOSE_MESH_TOL, objective_tol=accuracy)
+    solution = solve(problem, options, progress=progress)
     seconds = time.perf_counter() - start
     coil = solution.phases[0]
     result = RunResult(
@@ -82,6 +93,8 @@ def _ours() -> dict:
 def _worker(tool: str, spec: tuple[int, int, int]) -> dict:
     if tool == "ours":
         return _ours()
+    if tool.startswith("ours at "):
+        return _ours(float(tool.removeprefix("ours at ")))
     first, second, points = spec
     if tool == "pyomo.dae":
         import pyomo_dae_web
@@ -118,13 +131,6 @@ def _launch(tool: str, spec: tuple[int, int, int], timeout: float) -> dict:
 def _failure(tool: str, spec, status: str, message: str, seconds: float) -> dict:
     mesh = "x".join(map(str, spec))
     return RunResult(tool, mesh, 0, status, message, float("nan"), float("nan"), seconds).to_dict()
-
-
-def _first_within(passes: list[dict], reference: float, accuracy: float) -> dict | None:
-    for item in passes:
-        if relative_difference(item["objective"], reference) <= accuracy:
-            return item
-    return None
 
 
 def _print_table(rows: list[dict], reference: float, ours_seconds: float) -> None:
@@ -201,37 +207,61 @@ def main(
                 break
             if row["status"] == "timeout":
                 break  # finer meshes take longer still
+    ours_at = _ours_at_levels(sorted({within[tool] for tool in needed}), reference, timeout)
+    rows.extend(ours_at.values())
     print(f"\nweb case 1, reference J = {reference:.9g} N^2 m^2 s (ours, {ours['status']})")
     _print_table(rows, reference, ours_seconds)
     print(f"\nours: {ours_seconds:.1f} s for the whole pipeline ({len(ours['passes'])} passes)")
-    for level in sorted({within[tool] for tool in needed}):
-        first = _first_within(ours["passes"], reference, level)
-        if first is not None:
-            print(
-                f"ours: first pass within {level:g}: {first['nodes']} nodes after "
-                f"{first['at']:.1f} s (known only after the fact)"
-            )
-    print("\npeer time / ours (whole pipeline), each peer at its accuracy:")
-    for tool, row in needed.items():
-        target = TARGETS[family[tool]]
-        if row is None:
-            last = last_rows[tool]
-            if last["status"] == "timeout":
-                bound = last["seconds"] / ours_seconds
-                verdict = "met" if bound >= target else "undecided"
-                print(
-                    f"  {tool:<22} not within {within[tool]:g} before its timeout "
-                    f"({last['mesh']}): ratio > {bound:.1f} (target {target:g}x: {verdict})"
-                )
-            else:
-                print(f"  {tool:<22} never within {within[tool]:g} on its ladder (see table)")
-            continue
-        ratio = row["seconds"] / ours_seconds
-        verdict = "met" if ratio >= target else "NOT met"
+    for level, row in ours_at.items():
         print(
-            f"  {tool:<22} within {within[tool]:g}: {row['mesh']} ({row['nodes']} nodes): "
-            f"{row['seconds']:.1f} s, ratio {ratio:.1f} (target {target:g}x: {verdict})"
+            f"ours asked for {level:g} (mesh_tol {LOOSE_MESH_TOL:g}, objective_tol {level:g}): "
+            f"{row['seconds']:.1f} s, {len(row['passes'])} passes, "
+            f"rel {relative_difference(row['objective'], reference):.2e}"
         )
+    print("\npeer time / ours, each at the peer's accuracy:")
+    for tool, row in needed.items():
+        _print_verdict(tool, row, last_rows[tool], within[tool], TARGETS[family[tool]],
+                       ours_at.get(within[tool]), ours_seconds)  # fmt: skip
+
+
+def _ours_at_levels(levels: list[float], reference: float, timeout: float) -> dict[float, dict]:
+    """Ours asked for each peer accuracy; kept only where its J is within it of the reference."""
+    found = {}
+    for level in levels:
+        console.print(f"[bold]ours[/bold] asked for {level:g} ...")
+        row = _launch(f"ours at {level!r}", (0, 0, 0), max(timeout, 600.0))
+        difference = relative_difference(row["objective"], reference)
+        console.print(f"    {row['status']}: rel {difference:.2e}, {row['seconds']:.1f} s")
+        if row["status"] == "optimal" and difference <= level:
+            found[level] = row
+    return found
+
+
+def _print_verdict(tool, row, last, level, target, ours_at, ours_seconds) -> None:
+    """One peer's ratio: against ours asked for the peer's accuracy when that run got there,
+    else against our whole pipeline; a timeout gives a bound."""
+    baseline, against = (
+        (ours_at["seconds"], f"ours at {level:g}") if ours_at else (ours_seconds, "ours, 1e-6")
+    )
+    if row is None:
+        if last["status"] == "timeout":
+            bound = last["seconds"] / baseline
+            verdict = "met" if bound >= target else "undecided"
+            print(
+                f"  {tool:<22} not within {level:g} before its timeout ({last['mesh']}): "
+                f"ratio to {against} > {bound:.1f} (target {target:g}x: {verdict})"
+            )
+        else:
+            print(f"  {tool:<22} never within {level:g} on its ladder (see table)")
+        return
+    ratio = row["seconds"] / baseline
+    verdict = "met" if ratio >= target else "NOT met"
+    print(
+        f"  {tool:<22} within {level:g}: {row['mesh']} ({row['nodes']} nodes): "
+        f"{row['seconds']:.1f} s; {against} {baseline:.1f} s; ratio {ratio:.1f} "
+        f"(target {target:g}x: {verdict}); to our whole 1e-6 pipeline "
+        f"{row['seconds'] / ours_seconds:.1f}"
+    )
 
 
 if __name__ == "__main__":

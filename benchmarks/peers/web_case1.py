@@ -52,9 +52,9 @@ class RunResult:
         return asdict(self)
 
 
-def our_options() -> SolveOptions:
+def our_options(case: WebOCPCase) -> SolveOptions:
     """Our refinement settings: the case file's (mesh_tol and objective_tol 1e-6)."""
-    return SolveOptions(**case1().solver.options())
+    return SolveOptions(**case.solver.options())
 
 
 def case1() -> WebOCPCase:
