@@ -28,6 +28,18 @@ def segment_samples(phase: PhaseSolution):
         yield k, tau, phase.segment_fractions(k, tau)
 
 
+def _largest(
+    excursions: list[np.ndarray], fractions: list[np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment (its samples' excursions and phase fractions), the largest excursion (0 when
+    it stays within its bounds) and the fraction where it occurs."""
+    worst, where = np.zeros(len(excursions)), np.zeros(len(excursions))
+    for k, (column, fraction) in enumerate(zip(excursions, fractions, strict=True)):
+        i = int(np.argmax(column))
+        worst[k], where[k] = max(float(column[i]), 0.0), fraction[i]
+    return worst, where
+
+
 def _bounds(problem: Problem, phase_name: str) -> tuple[np.ndarray, np.ndarray]:
     phase = problem.phase(phase_name)
     lower = np.array([variable.bound.lower for variable in phase.states.values()])
@@ -40,17 +52,15 @@ def phase_violations(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(largest excursion, phase fraction where it occurs) for each segment, of the states'
     polynomials (or, with ``controls``, the controls')."""
-    worst = np.zeros(phase.mesh.segments)
-    where = np.zeros(phase.mesh.segments)
     node_values = phase.controls if controls else phase.states
-    for k, tau, fractions in segment_samples(phase):
+    columns, fractions = [], []
+    for k, tau, fraction in segment_samples(phase):
         rule = lgl_rule(phase.mesh.degrees[k])
         values = node_values[:, phase.segment_nodes[k]] @ rule.interpolation_matrix(tau).T
         excursion = np.maximum(lower[:, None] - values, values - upper[:, None])
-        column = np.max(excursion, axis=0)
-        i = int(np.argmax(column))
-        worst[k], where[k] = max(float(column[i]), 0.0), fractions[i]
-    return worst, where
+        columns.append(np.max(excursion, axis=0))
+        fractions.append(fraction)
+    return _largest(columns, fractions)
 
 
 #: A control overshooting its bound by less than this share of its range is leaving the bound
@@ -90,11 +100,8 @@ def path_violations(
         return np.zeros(segments), np.zeros(segments)
     lower = np.array([c.bound.lower for c in constraints])[:, None]
     upper = np.array([c.bound.upper for c in constraints])[:, None]
-    samples, owner = [], []
-    for k, tau, fractions in segment_samples(phase):
-        samples.append(fractions)
-        owner.append(np.full(len(tau), k))
-    fraction, owner = np.concatenate(samples), np.concatenate(owner)
+    fractions = [fraction for _, _, fraction in segment_samples(phase)]
+    fraction = np.concatenate(fractions)
     t = phase.t0 + (phase.tf - phase.t0) * fraction
     dense = phase.interpolate(np.clip(t, phase.t0, phase.tf))
     x = np.array([dense[name] for name in phase.state_names]).reshape(-1, len(t))
@@ -106,12 +113,8 @@ def path_violations(
         above = np.where(np.isfinite(upper), (values - upper) / np.maximum(1, abs(upper)), 0)
     # a point where a constraint cannot be evaluated (NaN) judges nothing
     column = np.nan_to_num(np.max(np.maximum(below, above), axis=0), nan=0.0)
-    worst, where = np.zeros(segments), np.zeros(segments)
-    for k in range(segments):
-        mine = np.flatnonzero(owner == k)
-        i = mine[int(np.argmax(column[mine]))]
-        worst[k], where[k] = max(float(column[i]), 0.0), fraction[i]
-    return worst, where
+    cuts = np.cumsum([len(samples) for samples in fractions])[:-1]
+    return _largest(np.split(column, cuts), fractions)
 
 
 def _worse(
