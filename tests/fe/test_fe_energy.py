@@ -18,7 +18,7 @@ def test_a_free_spinning_chain_keeps_its_energy_to_second_order():
         result = simulate(model, NO_TORQUE, 2.0, history_every=10 * refine, dt=dt / refine)
         balance = energy_balance(result.history)
         assert balance.torque_work == 0.0
-        assert balance.sticking_intervals == 0 and balance.dissipated == 0.0
+        assert balance.dissipated == 0.0
         # the loop's discrete kinetic energy ½ m v₋½·v½ at t = 0, O(Δt) from ½ m v₀²
         assert balance.initial_energy == pytest.approx(model.initial_energy(), rel=1e-6)
         errors.append(balance.error)

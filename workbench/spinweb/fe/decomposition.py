@@ -8,15 +8,13 @@ balance (:mod:`.energy`) read back from the stored history.
 
 Run: ``.venv/bin/python -m workbench.spinweb.fe.decomposition [FIGURE.html] [--db URL]
 [--t-end T]`` prints the table (docs/fe-validation.md) and writes one plotly figure of ω(t),
-the analytical curve included; ``--per-step T`` prints instead each step's energy balance
-over T s with the switch debt sampled at every step (:func:`per_step_balance`, not stored).
+the analytical curve included.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import subprocess
 import sys
@@ -30,8 +28,6 @@ import plotly.graph_objects as go
 from workbench.spinweb.case import load_case
 from workbench.spinweb.fe.energy import EnergyBalance, energy_balance
 from workbench.spinweb.fe.material import DENSITY, YOUNGS_MODULUS
-from workbench.spinweb.fe.simulate import simulate, time_step
-from workbench.spinweb.fe.torque_codes import compile_law
 from workbench.store import open_store
 
 CASES = Path(__file__).resolve().parents[3] / "problems" / "cases"
@@ -121,18 +117,6 @@ def run_step(step: Step, db: str, t_end: float | None = None) -> Row:
     )
 
 
-def per_step_balance(step: Step, t_end: float) -> EnergyBalance:
-    """The energy balance of a step run here (not stored) for ``t_end`` with the switch debt
-    sampled at every step, so that D is the loss of the sticking steps alone (:mod:`.energy`)."""
-    case = load_case(CASES / step.case, settings=step.settings)
-    model = case.model()
-    dt = time_step(model)
-    law = compile_law(case.physics.law, dt)
-    steps_ = math.ceil(t_end / dt)
-    result = simulate(model, law, t_end, history_every=1, dt=dt, chunks=steps_)
-    return energy_balance(result.history)
-
-
 def table(rows: list[Row]) -> pd.DataFrame:
     """One line per step: ω_min, ω(t_f) (FE and analytical), largest |Δω|/ω₀, switch times, H
     and the energy balance."""
@@ -178,20 +162,7 @@ def main(argv: list[str] | None = None) -> None:
     default_db = os.environ.get("WORKBENCH_DB", "sqlite:///workbench.db")
     parser.add_argument("--db", default=default_db, help="store URL (as workbench fe's --db)")
     parser.add_argument("--t-end", type=float, help="simulated time (default: the cases')")
-    parser.add_argument(
-        "--per-step",
-        type=float,
-        metavar="T",
-        help="instead: each step's energy balance over T s with the debt sampled at every step",
-    )
     args = parser.parse_args(argv)
-    if args.per_step is not None:
-        balances = [per_step_balance(step, args.per_step) for step in steps()]
-        frame = pd.DataFrame([b.figures() for b in balances])
-        frame.insert(0, "step", [step.label for step in steps()])
-        with pd.option_context("display.width", 250, "display.max_columns", 30):
-            print(frame.to_string(index=False, float_format="{:.4g}".format))
-        return
     rows = []
     for number, step in enumerate(steps(), 1):
         print(f"step {number} of {len(steps())}: {step.label}", file=sys.stderr, flush=True)

@@ -16,7 +16,7 @@ carry their hub-frame coordinates X and move as x = R(ψ) X.  Per step n:
 6. kinematic, fully inelastic contact: a free node that crossed the hub radius sticks to the hub
    where it is (its penetration is one step's travel, and no position jump means no spurious
    strain energy); ω jumps so that J_tot ω + Σ m x × v is unchanged (the impulse comes from the
-   hub).
+   hub), and the kinetic energy this takes is summed (history ``contact_dissipated``).
 
 Discrete energy.  For linear bars central differences conserve exactly
 E_n = ½ Σ m v_{n−½}·v_{n+½} + U(x_n) (hub: ½ J ω_{n−½} ω_{n+½}), and its change over a step is a
@@ -81,6 +81,7 @@ HISTORY_COLUMNS = (
     "tip_radius",
     "contact_nodes",
     "switches",
+    "contact_dissipated",
 )
 H_TIME = HISTORY_COLUMNS.index("t")
 H_OMEGA = HISTORY_COLUMNS.index("omega")
@@ -94,6 +95,7 @@ H_SLACK = HISTORY_COLUMNS.index("slack_fraction")
 H_TIP_RADIUS = HISTORY_COLUMNS.index("tip_radius")
 H_CONTACT = HISTORY_COLUMNS.index("contact_nodes")
 H_SWITCHES = HISTORY_COLUMNS.index("switches")
+H_DISSIPATED = HISTORY_COLUMNS.index("contact_dissipated")
 
 
 class Web(NamedTuple):
@@ -126,7 +128,8 @@ class Web(NamedTuple):
 
 class LoopState(NamedTuple):
     """The arrays a run advances in place: x_n, x_{n−1}, half-step velocities, node kinds,
-    hub-frame coordinates X, and per bar whether it was taut and its energy debt (step 5)."""
+    hub-frame coordinates X, per bar whether it was taut and its energy debt (step 5), and the
+    nodes that stuck in the last step with their in-plane velocities just before (step 6)."""
 
     x: np.ndarray
     x_prev: np.ndarray
@@ -135,6 +138,8 @@ class LoopState(NamedTuple):
     hub_xy: np.ndarray
     taut: np.ndarray
     debt: np.ndarray
+    stuck: np.ndarray
+    stuck_velocity: np.ndarray
 
     @classmethod
     def initial(cls, model) -> LoopState:
@@ -147,15 +152,23 @@ class LoopState(NamedTuple):
             np.ascontiguousarray(model.positions[:, :2].copy()),
             np.zeros(model.n_bars, dtype=np.bool_),  # set by the first force evaluation
             np.zeros(model.n_bars),
+            np.zeros(model.n_nodes, dtype=np.int64),
+            np.zeros((model.n_nodes, 2)),
         )
 
 
 class Hub(NamedTuple):
-    """The scalars a run carries from chunk to chunk: ω, ψ and the torque impulse ∫M dt."""
+    """The scalars a run carries from chunk to chunk: ω, ψ, the torque impulse ∫M dt, the
+    energy the sticking contact has dissipated (step 6), and of the last step's sticks their
+    count and ω before and after them."""
 
     omega: float
     psi: float
     impulse: float
+    dissipated: float = 0.0
+    stuck_count: int = 0
+    omega_before_stick: float = 0.0
+    omega_after_stick: float = 0.0
 
 
 class Recording(NamedTuple):
@@ -274,20 +287,52 @@ def switch_impulses(web, state, f, switched, count, data, omega, psi, total_torq
 
 
 @njit(cache=True)
-def stick(x, v, mass, kind, hub_xy, inertia, omega, psi, radius2):
-    """Step 6: free nodes inside the hub radius stick to it, H-conserving.  Returns ω."""
+def stick(x, v, mass, kind, hub_xy, stuck, stuck_velocity, inertia, omega, psi, radius2):
+    """Step 6: free nodes inside the hub radius stick to it, H-conserving; each is listed in
+    ``stuck`` with its in-plane velocity before in ``stuck_velocity``.  Returns ω, the kinetic
+    energy lost, ½ J ω² + ½ m |v_xy|² − ½ (J + m ρ²) ω'² per node (the axial v stays), and the
+    number of nodes that stuck."""
     c, s = math.cos(psi), math.sin(psi)
+    lost = 0.0
+    count = 0
     for i in range(x.shape[0]):
         rho2 = x[i, 0] ** 2 + x[i, 1] ** 2
         if kind[i] == FREE and rho2 < radius2:
             m = mass[i]
             moment = m * (x[i, 0] * v[i, 1] - x[i, 1] * v[i, 0])
+            before = 0.5 * inertia * omega**2 + 0.5 * m * (v[i, 0] ** 2 + v[i, 1] ** 2)
             omega = (inertia * omega + moment) / (inertia + m * rho2)
             inertia += m * rho2
+            lost += before - 0.5 * inertia * omega**2
             hub_xy[i, 0] = c * x[i, 0] + s * x[i, 1]
             hub_xy[i, 1] = -s * x[i, 0] + c * x[i, 1]
             kind[i] = CONTACT
-    return omega
+            stuck[count] = i
+            stuck_velocity[count, 0] = v[i, 0]
+            stuck_velocity[count, 1] = v[i, 1]
+            count += 1
+    return omega, lost, count
+
+
+@njit(cache=True)
+def stick_step_correction(state, f, count, omega_before, omega_after, total_torque, dt):
+    """The discrete energy's share of the last step's sticks that :func:`stick` cannot see, with
+    the forces f of the step after them.  The loop's energy pairs half-step velocities,
+    E = ½ J ω₋½ ω₊½ + Σ ½ m v₋½·v₊½ (:func:`momentum_and_energy`), so a stick between
+    them takes, beyond its kinetic energy, ½ Δt [(ω − ω') M_others + Σ (v − ω' e_z × x)·f]:
+    ω, v before and ω' after the sticks, M_others the hub torque without the stuck nodes'."""
+    x, kind = state.x, state.kind
+    others = total_torque
+    nodes = 0.0
+    for q in range(count):
+        i = state.stuck[q]
+        fx, fy = f[i, 0], f[i, 1]
+        torque = x[i, 0] * fy - x[i, 1] * fx
+        if kind[i] != FREE:  # still on the hub (not released again in this step)
+            others -= torque
+        nodes += state.stuck_velocity[q, 0] * fx + state.stuck_velocity[q, 1] * fy
+        nodes -= omega_after * torque
+    return 0.5 * dt * ((omega_before - omega_after) * others + nodes)
 
 
 @njit(cache=True)
@@ -344,6 +389,8 @@ def _copy_state(state, law):
         state.hub_xy,
         state.taut.copy(),
         state.debt.copy(),
+        state.stuck.copy(),
+        state.stuck_velocity.copy(),
     )
     return copied, TorqueProgram(law.program, law.params, law.memory.copy())
 
@@ -362,7 +409,9 @@ def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end, layou
     recorded only with ``record_end``, on copies.  Returns (status, steps done, :class:`Hub`,
     history rows written, snapshots written).
     """
-    omega, psi, impulse = hub.omega, hub.psi, hub.impulse
+    omega, psi, impulse, dissipated = hub.omega, hub.psi, hub.impulse, hub.dissipated
+    stuck, omega_before = hub.stuck_count, hub.omega_before_stick
+    omega_after = hub.omega_after_stick
     history, snapshots = record.history, record.snapshots
     n_bars = web.bars.shape[0]
     f = np.zeros_like(state.x)
@@ -408,6 +457,11 @@ def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end, layou
                 web, state, f, nodes, bar_runs, switched, data, omega, psi, torque, kick_dt, dt
             )
         switches += count
+        if stuck > 0:  # the last step's sticks, now that the forces after them are known
+            dissipated += stick_step_correction(
+                state, f, stuck, omega_before, omega_after, total_torque, dt
+            )
+            stuck = 0
         if step > 0 and count > 0:
             omega, psi = switch_impulses(
                 web, state, f, switched, count, data, omega, psi, total_torque, inertia, dt
@@ -432,6 +486,7 @@ def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end, layou
             row[H_TIP_RADIUS] = _tip_radius(x_prev, web.tip_nodes)
             row[H_CONTACT] = _count_contact(kind)
             row[H_SWITCHES] = switches
+            row[H_DISSIPATED] = dissipated
             switches = 0
             rows += 1
             total = kinetic + strain
@@ -446,5 +501,12 @@ def run_loop(web, state, hub, law, record, step0, dt, n_steps, record_end, layou
             break
         impulse += kick_dt * torque
         if radius2 > 0.0:
-            omega = stick(x, v, web.mass, kind, state.hub_xy, inertia, omega, psi, radius2)
-    return status, local, Hub(omega, psi, impulse), rows, frames
+            omega_before = omega
+            omega, lost, stuck = stick(
+                x, v, web.mass, kind, state.hub_xy, state.stuck, state.stuck_velocity,
+                inertia, omega, psi, radius2,
+            )  # fmt: skip
+            omega_after = omega
+            dissipated += lost
+    hub = Hub(omega, psi, impulse, dissipated, stuck, omega_before, omega_after)
+    return status, local, hub, rows, frames
