@@ -91,6 +91,7 @@ SLOW = (
     "tests/design/test_validation.py::test_torque_switched_off_early_leaves_an_undamped_arm_oscillation",
     "tests/fe/test_fe_cli.py::test_fe_json_reports_the_run",
     "tests/fe/test_fe_consistency.py::test_consistency_case_against_the_analytical_model",
+    "tests/fe/test_fe_consistency.py::test_point_mass_limit_agrees_with_the_analytical_model",
     "tests/fe/test_fe_parallel.py::test_parallel_kernel_equals_serial_with_contact_and_damping",
     "tests/fe/test_fe_physics.py::test_numba_loop_equals_numpy_step_through_contact",
     "tests/hardening/test_fuzz.py",

@@ -2,7 +2,8 @@
 calibrate_from_fe = "fe-arms.toml"`` takes J₀, a(L) and b(L) from the folded FE mesh of that
 case file instead of the folding pattern's.
 
-- J₀ = J_hub + Σ m ρ² of every node of the folded mesh (:meth:`FEModel.total_inertia`).
+- J₀ = J_hub + Σ m ρ² of every node of the folded mesh, less an uncoiled start's Σ m d²
+  (:meth:`FEModel.coiled_inertia`).
 - a(L), the mass of the uncoiled part of all arms (Eq. 3.21): the mesh's mass within L of the
   tips along the arms (:class:`~.model.ArmLayout`: a bar's mass spread evenly between its end
   stations, a node's point mass at its station), sampled at every station L_k = k Δ and fitted
@@ -81,7 +82,7 @@ def calibrate(model: FEModel) -> Calibration:
     c2, c1, c0 = np.polyfit(lengths, a, 2)
     fitted = c0 + c1 * lengths + c2 * lengths**2
     return Calibration(
-        model.total_inertia(),
+        model.coiled_inertia(),
         (float(c0), float(c1), float(c2)),
         float(lengths[-1]),
         float(np.abs(fitted - a).max()),

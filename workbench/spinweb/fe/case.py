@@ -90,6 +90,7 @@ class FECase:
     def model(self) -> FEModel:
         p, fe = self.web, self.fe
         if fe.folding == "arms":  # the analytical model's web (workbench.spinweb.fe.arms)
+            (omega0, _, alpha_rate), _ = self.physics.initial_state(p)
             return coiled_arms_model(
                 hub_radius=p.hub_radius,
                 hub_inertia=p.hub_inertia_value,
@@ -100,8 +101,10 @@ class FECase:
                 mesh_width=fe.mesh_width,
                 youngs_modulus=fe.youngs_modulus,
                 density=fe.density,
-                omega0=p.omega_0,
+                omega0=omega0,
                 contact=fe.contact,
+                initial_length=p.initial_length,
+                initial_alpha_rate=alpha_rate,
                 damping_beta=fe.damping_beta,
             )
         folded = self.folded_web()

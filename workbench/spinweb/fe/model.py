@@ -40,6 +40,10 @@ class FEModel:
     tip_nodes: np.ndarray  # nodes whose mean in-plane radius measures the deployment
     damping_beta: float = 0.0
     arm_layout: ArmLayout | None = None  # None: a web without star arms
+    #: Σ m d² of the stations that start uncoiled along the tangent (``folding = "arms"``,
+    #: d: distance from where they leave the hub): the inertia beyond the coiled web's, which
+    #: the analytical model carries as b²/a at L₀ rather than in J₀.
+    uncoiled_start_inertia: float = 0.0
 
     @property
     def n_nodes(self) -> int:
@@ -53,6 +57,10 @@ class FEModel:
         """J_hub + Σ m ρ² of every node: the system's inertia about the axis at the start."""
         rho2 = self.positions[:, 0] ** 2 + self.positions[:, 1] ** 2
         return self.hub_inertia + float(np.sum(self.mass * rho2))
+
+    def coiled_inertia(self) -> float:
+        """J₀ of the analytical model: the start's inertia without the uncoiled start's Σ m d²."""
+        return self.total_inertia() - self.uncoiled_start_inertia
 
     def initial_energy(self) -> float:
         """Kinetic energy of the nodes and the hub plus the strain energy at t = 0."""
