@@ -87,4 +87,7 @@ def test_fe_compare_json_reports_the_analytical_figures(tmp_path):
     assert summary["analytical_omega_final"] == pytest.approx(at_end, rel=1e-3)
     assert 0 < summary["fe_switch_time"] < 14.0
     assert 0 < summary["analytical_max_omega_difference"] < 1
+    # the star web's gap (0.24 ω₀) is far outside the 2 % agreement
+    assert summary["analytical_agreement"] == "differ"
+    assert summary["comparison"].startswith("differ")
     assert figure.stat().st_size > 10_000

@@ -88,6 +88,7 @@ def test_consistency_case_against_the_analytical_model(case):
     )
     assert final_fe == pytest.approx(final_analytical, rel=0.02)
     assert 0.2 < comparison.max_omega_difference < 0.3  # the measured gap, see the docstring
+    assert comparison.status == "differ"
 
 
 def test_point_mass_limit_agrees_with_the_analytical_model():
@@ -98,3 +99,4 @@ def test_point_mass_limit_agrees_with_the_analytical_model():
     _, _, comparison = run_both(load_case(POINT_MASS))
     assert comparison.max_omega_difference < 0.02
     assert comparison.fe_switch_time == pytest.approx(comparison.arm_deployment_time, rel=0.02)
+    assert comparison.status == "agree" and comparison.success

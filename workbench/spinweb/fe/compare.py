@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 import pandas as pd
@@ -13,12 +13,19 @@ from plotly.subplots import make_subplots
 from workbench.results import StatusResult, summary_of
 from workbench.spinweb.fe.simulate import FEResult
 
+#: The two models agree when |Δω| stays within this fraction of ω₀ over the arm deployment and
+#: the FE arms are straight within this fraction of the analytical time (issue 15's tolerance).
+AGREEMENT = 0.02
+
 
 @dataclass
 class Comparison(StatusResult):
-    """ω(t) and tip radius of both models on the analytical time axis, and their differences."""
+    """ω(t) and tip radius of both models on the analytical time axis, and their differences;
+    ``status`` says whether they agree within :data:`AGREEMENT`."""
 
-    status: Literal["ok"]
+    success_status: ClassVar[str] = "agree"
+
+    status: Literal["agree", "differ"]
     message: str
     frame: pd.DataFrame  # t, omega_analytical, omega_fe, tip_radius_analytical, tip_radius_fe
     arm_deployment_time: float | None  # the analytical switch time (arms straight)
@@ -43,6 +50,7 @@ class Comparison(StatusResult):
     def figures(self) -> dict[str, Any]:
         """The comparison figures of ``workbench fe --compare --json`` (issue 15, item 4)."""
         return {
+            "analytical_agreement": self.status,
             "analytical_max_omega_difference": self.max_omega_difference,
             "analytical_omega_final": self.analytical_omega_final,
             "analytical_switch_time": self.arm_deployment_time,
@@ -97,14 +105,20 @@ def compare(analytical, fe: FEResult, hub_radius: float, omega0: float) -> Compa
     d_omega = np.abs(frame.omega_fe - frame.omega_analytical)[span].max() / omega0
     d_tip = np.abs(frame.tip_radius_fe - frame.tip_radius_analytical)[span].max()
     what = "arm deployment" if analytical.straight_time else "run"
+    on_time = switch is None or (
+        fe_switch is not None and abs(fe_switch - switch) <= AGREEMENT * switch
+    )
+    status = "agree" if d_omega <= AGREEMENT and on_time else "differ"
+    verdict = "within" if status == "agree" else "not within"
     message = (
+        f"{status} ({verdict} {AGREEMENT:.0%} of ω₀ and of the arms-straight time); "
         f"over the {what} (0–{span_end:.3g} s): max |Δω|/ω₀ = {d_omega:.3g}, "
         f"max |Δρ_tip| = {d_tip:.3g} m; analytical status {analytical.status}, FE {fe.status}"
     )
     if fe_switch is not None:
         message += f"; arms straight at {switch:.4g} s (analytical), {fe_switch:.4g} s (FE)"
     return Comparison(
-        "ok",
+        status,
         message,
         frame,
         switch,
