@@ -95,7 +95,7 @@ def test_point_mass_limit_agrees_with_the_analytical_model():
     """Near the point-mass limit (1 kg of arm against 4 kg of tips, L₀ = 4 m, mesh 1 m;
     problems/cases/fe-consistency-point-mass.toml), where the analytical arm equations hold, the
     FE agrees within the issue's 2 % over the whole arm deployment: measured |Δω|/ω₀ ≤ 0.0091 and
-    arms straight at 6.745 s (FE) against 6.781 s; 8 s simulated, about 30 s of wall time."""
+    arms straight at 6.747 s (FE) against 6.781 s; 8 s simulated, about 30 s of wall time."""
     _, _, comparison = run_both(load_case(POINT_MASS))
     assert comparison.max_omega_difference < 0.02
     assert comparison.fe_switch_time == pytest.approx(comparison.arm_deployment_time, rel=0.02)

@@ -27,7 +27,7 @@ import numpy as np
 
 from workbench.spinweb.fe.kernel import ATTACHED, CONTACT, FREE
 from workbench.spinweb.fe.material import CableMaterial
-from workbench.spinweb.fe.model import ArmLayout, FEModel, lumped_masses
+from workbench.spinweb.fe.model import ArmLayout, FEModel, lumped_masses, rigid_spin_velocities
 
 
 def arm_chain_masses(max_length: float, web_mass: float, arms: int, bars: int) -> np.ndarray:
@@ -102,11 +102,10 @@ def coiled_arms_model(
     leave = max_length - initial_length  # where the uncoiled start leaves the hub
     coiled = station <= leave + 1e-12 * max_length
     positions = np.zeros((arms * per_arm, 3))
-    velocities = np.zeros_like(positions)
+    unwinding = np.zeros((arms * per_arm, 3))  # velocity beyond turning with the hub
     bars = []
     leave_turn = turn * leave / step  # the leaving point's angle behind the root
     offsets = tangent_offsets(hub_radius, turn, leave_turn, step, coiled)
-    arm_rate = omega0 + initial_alpha_rate
     for arm in range(arms):
         root = 2 * math.pi * arm / arms
         angles = root - turn * np.arange(per_arm)  # clockwise from the root, chords of Δs
@@ -116,10 +115,9 @@ def coiled_arms_model(
         tangent = np.array([normal[1], -normal[0]])  # clockwise
         along = offsets[~coiled, None]
         xy[~coiled] = hub_radius * normal + along * tangent
-        v = omega0 * np.column_stack([-xy[:, 1], xy[:, 0]])  # coiled: turning with the hub
-        v[~coiled] = -hub_radius * omega0 * tangent + along * arm_rate * normal
         positions[first : first + per_arm, :2] = xy
-        velocities[first : first + per_arm, :2] = v
+        # the uncoiled start turns at ω₀ + α̇₀ about its leaving point: d α̇₀ n̂ beyond ω₀ e_z × x
+        unwinding[first : first + per_arm, :2][~coiled] = along * initial_alpha_rate * normal
         bars += [(first + k, first + k + 1) for k in range(count)]
     bars = np.array(bars, dtype=np.int64)
     element = np.tile(arm_chain_masses(max_length, web_mass, arms, count), arms)
@@ -132,7 +130,7 @@ def coiled_arms_model(
     material = chain_material(youngs_modulus, area, bars, mass, step)
     return FEModel(
         positions=positions,
-        velocities=velocities,
+        velocities=rigid_spin_velocities(positions, omega0) + unwinding,
         mass=mass,
         kind=kind,
         bars=bars,

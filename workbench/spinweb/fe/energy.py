@@ -4,13 +4,15 @@ E = kinetic + strain energy of the nodes and the hub (the loop's discrete energy
 columns ``kinetic_energy`` and ``strain_energy``) less the switch energy the loop still owes
 (``switch_debt``, :mod:`.kernel` step 5: an error a switch impulse could not remove yet, taken at
 the bar's next switch).  W = ∫ M ω dt is the work of the hub torque (trapezoidal rule over the
-history rows).  D is the kinetic energy the inelastic sticking contact took, summed by the loop
-at each node that sticks (``contact_dissipated``, :func:`.kernel.stick`), so every term is
-measured and the balance is a check of the run: the error is the largest |E − E(0) − W + D|
-over the debt samples, relative to the largest E of the run (the torque may pump several times
-E(0) into the web).  A large debt means the trajectory carries that much spurious energy: the
-switch impulses could not take it back (light nodes beside heavy ones, docs/fe-validation.md).
-Stiffness damping (``[fe] damping_beta``) dissipates energy that D does not count.
+history rows).  D is the energy the inelastic sticking contact took, summed by the loop at each
+node that sticks: its kinetic energy (:func:`.kernel.stick`) and the share of the half-step
+energy the stick moves (:func:`.kernel.stick_step_correction`), history column
+``contact_dissipated``.  So every term is measured and the balance is a check of the run: the
+error is the largest |E − E(0) − W + D| over the debt samples, relative to the largest E of the
+run (the torque may pump several times E(0) into the web).  A large debt means the trajectory
+carries that much spurious energy: the switch impulses could not take it back (light nodes
+beside heavy ones, docs/fe-validation.md).  Stiffness damping (``[fe] damping_beta``)
+dissipates energy that D does not count.
 """
 
 from __future__ import annotations

@@ -16,7 +16,8 @@ carry their hub-frame coordinates X and move as x = R(ψ) X.  Per step n:
 6. kinematic, fully inelastic contact: a free node that crossed the hub radius sticks to the hub
    where it is (its penetration is one step's travel, and no position jump means no spurious
    strain energy); ω jumps so that J_tot ω + Σ m x × v is unchanged (the impulse comes from the
-   hub), and the kinetic energy this takes is summed (history ``contact_dissipated``).
+   hub), and the energy this takes is summed (history ``contact_dissipated``: the kinetic
+   energy, and at the next step the half-step share, :func:`stick_step_correction`).
 
 Discrete energy.  For linear bars central differences conserve exactly
 E_n = ½ Σ m v_{n−½}·v_{n+½} + U(x_n) (hub: ½ J ω_{n−½} ω_{n+½}), and its change over a step is a
