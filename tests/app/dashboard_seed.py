@@ -72,11 +72,11 @@ DESIGN_DEMO = "web-design-demo"
 
 def nominal_reference(case_name: str):
     """REFERENCE_LAW's closed loop on web case 1 (0 to t_f) as a design reference."""
+    from workbench.spinweb.cases import case_parameters
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.pipeline import nominal_reference as closed_loop
-    from workbench.spinweb.design.reference import parameters_of_case
 
-    parameters = parameters_of_case(case_data("web-case1"))
+    parameters = case_parameters(case_data("web-case1"))
     law = family("mk-power").law_for(list(REFERENCE_LAW.values()), parameters)
     return closed_loop(law, parameters, case_name)
 

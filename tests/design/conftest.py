@@ -4,9 +4,9 @@ from pathlib import Path
 
 import pytest
 
+from workbench.spinweb.cases import case_parameters
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.pipeline import nominal_reference
-from workbench.spinweb.design.reference import parameters_of_case
 from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
@@ -39,7 +39,7 @@ def truth():
 
 @pytest.fixture(scope="session")
 def web_parameters():
-    return parameters_of_case(read_toml(CASES / "web-case1.toml"))
+    return case_parameters(read_toml(CASES / "web-case1.toml"))
 
 
 @pytest.fixture(scope="session")

@@ -1,8 +1,6 @@
 """``[model] calibrate_from_fe`` (issue 15, item 3): J₀, a(L), b(L) from the folded FE mesh
 (workbench/spinweb/fe/calibration.py)."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -115,16 +113,3 @@ def test_the_dashboard_refuses_a_calibration_file():
     data = {"model": {"calibrate_from_fe": "fe-arms.toml"}}
     with pytest.raises(InputError, match="calibrate_from_fe"):
         refuse_file_references(data, "case")
-
-
-def test_a_robust_run_refuses_a_calibrated_case(tmp_path):
-    """robust (like fit and design, which take web OCP cases) builds the web from [parameters]
-    and the pattern: it refuses a calibrated physics case with one line naming the field,
-    rather than judge the uncalibrated web."""
-    case = tmp_path / "calibrated.toml"
-    case.write_text(PHYSICS_CASE.format(file=CONSISTENCY))
-    command = [sys.executable, "-m", "workbench", "robust", str(case), "--law", "mk-modified"]
-    result = subprocess.run(command + ["--no-store"], capture_output=True, text=True, timeout=300)
-    assert result.returncode == 2, result.stderr
-    line = result.stderr.strip()
-    assert "\n" not in line and line.startswith("error: [model].calibrate_from_fe")

@@ -26,7 +26,7 @@ from workbench.spinweb.design.robustness import TARGET_PROBABILITY, RobustnessRe
 from workbench.spinweb.requirements import RequirementVerdict
 from workbench.store import RunRecord, to_record
 
-from .common import checked_options, stages
+from .common import case_folder, checked_options, stages
 
 OPTIONS = {
     "law": "mk-power",
@@ -66,8 +66,9 @@ def option_choices() -> dict[str, tuple[str, ...]]:
 
 
 def _from_fit_record(run_id: str, store_url: str | None, key: str):
+    from workbench.spinweb.cases import case_parameters
     from workbench.spinweb.design.families import family
-    from workbench.spinweb.design.reference import from_frames, parameters_of_case
+    from workbench.spinweb.design.reference import from_frames
     from workbench.store import open_store
 
     store = open_store(store_url)
@@ -78,7 +79,7 @@ def _from_fit_record(run_id: str, store_url: str | None, key: str):
     if record.kind != "fit" or record.payload.get("law") != key:
         raise InputError("--law", f"run {run_id} is not a fit of law {key!r}")
     frame = record.trajectories["optimal"]
-    reference = from_frames([frame], parameters_of_case(record.case), case_name=record.case_name)
+    reference = from_frames([frame], case_parameters(record.case), case_name=record.case_name)
     theta = list(record.payload["parameters"].values())
     return family(key).build(theta, reference), reference
 
@@ -102,9 +103,9 @@ def _law_and_reference(
     """The law and its reference (see the module doc); ``steps``: the progress of the case's
     solve and of the fit, when :func:`fits_a_law`."""
     from workbench.spinweb.case import WEB_OCP_KINDS, case_kind
+    from workbench.spinweb.cases import case_parameters
     from workbench.spinweb.design.families import family
     from workbench.spinweb.design.pipeline import fit_law, nominal_reference, reference_from_case
-    from workbench.spinweb.design.reference import parameters_of_case
 
     key = settings["law"]
     chosen = family(key)
@@ -116,7 +117,7 @@ def _law_and_reference(
         )
     if settings["fit_run_id"]:
         return _from_fit_record(settings["fit_run_id"], store_url, key)
-    parameters = parameters_of_case(case)
+    parameters = case_parameters(case, case_folder(source))
     name = case.get("case", {}).get("name", "")
     given = settings["parameters"]
     if given is None and case_kind(case) not in WEB_OCP_KINDS:

@@ -101,7 +101,7 @@ def _web_ocp(kind: str) -> Callable[[dict, str, Path | None], Any]:
                 f"is {model!r}, but a {kind} case is {wanted}",
                 f'set [model] kind = "{wanted}" or [case] kind to match',
             )
-        return web_ocp_case(data, source)
+        return web_ocp_case(data, source, base)
 
     return load
 
@@ -172,12 +172,15 @@ def load_case(
     """Load a case file (or parsed case data) of one of ``kinds``, overrides applied.
 
     ``source`` names the case in messages (default: the path, or "case"); relative paths in
-    the case resolve against ``base`` (default: the file's folder, or the working directory);
+    the case (a torque table, ``calibrate_from_fe``) resolve against ``base`` (default: the
+    folder of the file, or of the file ``source`` names, else the working directory);
     ``files=False`` refuses a case that names a file (:func:`refuse_file_references`).
     """
     if not isinstance(case, Mapping):
         source = source or str(case)
         base = base or Path(case).parent
+    elif base is None and source is not None and Path(source).is_file():
+        base = Path(source).parent
     source = source or "case"
     data = case_data(case, law_name, settings)
     if not files:

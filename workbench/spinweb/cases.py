@@ -59,11 +59,6 @@ class ModelSection(BaseModel):
     coiling: Literal["clockwise", "counterclockwise"] = Field(
         "clockwise", description="direction the arms coil around the hub [-]"
     )
-
-
-class PhysicsModelSection(ModelSection):
-    """The ``[model]`` table of a physics (or FE) case: also ``calibrate_from_fe``."""
-
     calibrate_from_fe: str | None = Field(
         None,
         description=(
@@ -103,6 +98,24 @@ def _validated(cls: type[BaseModel], table: Mapping[str, Any], where: str) -> An
 def model_section_from_table(table: Mapping[str, Any]) -> ModelSection:
     """Validated ``[model]`` section."""
     return _validated(ModelSection, table, "[model]")
+
+
+def case_parameters(data: Mapping[str, Any], base: Path | None = None) -> WebParameters:
+    """The analytical web of a parsed case: its ``[parameters]`` with ``[model].pattern``, or,
+    when ``[model].calibrate_from_fe`` names an FE case file (relative to ``base``, the case
+    file's folder; default the working directory), with J₀, a(L), b(L) and L_max of that folded
+    mesh (Eqs. 3.21–3.22 fitted, :mod:`workbench.spinweb.fe.calibration`).  Every job that
+    builds the web from a case's tables reads it here: simulate, fe, solve, fit, design,
+    robust."""
+    model = model_section_from_table(data.get("model") or {})
+    table = data.get("parameters", {})
+    parameters = web_parameters_from_table(table, pattern=model.pattern)
+    if model.calibrate_from_fe is None:
+        return parameters
+    from .fe.calibration import calibrated_parameters
+
+    path = (base or Path.cwd()) / model.calibrate_from_fe
+    return web_parameters_from_table(table, **calibrated_parameters(path, parameters.hub_radius))
 
 
 @dataclass(frozen=True)
@@ -161,15 +174,8 @@ def physics_case(data: Mapping[str, Any], base: Path | None = None) -> PhysicsCa
     if unknown:
         raise InputError(f"[{unknown[0]}]", "unknown section", f"use {', '.join(SECTIONS)}")
     meta = _validated(CaseSection, data.get("case", {}), "[case]")
-    model = _validated(PhysicsModelSection, data.get("model", {}), "[model]")
-    table = data.get("parameters", {})
-    parameters = web_parameters_from_table(table, pattern=model.pattern)
-    if model.calibrate_from_fe is not None:  # J₀, a(L), b(L) of an FE mesh
-        from .fe.calibration import calibrated_parameters
-
-        path = (base or Path.cwd()) / model.calibrate_from_fe
-        overrides = calibrated_parameters(path, parameters.hub_radius)
-        parameters = web_parameters_from_table(table, **overrides)
+    model = model_section_from_table(data.get("model", {}))
+    parameters = case_parameters(data, base)
     initial = _validated(InitialSection, data.get("initial", {}), "[initial]")
     law_table = dict(data.get("law", {}))
     if "file" in law_table:
@@ -182,7 +188,7 @@ def physics_case(data: Mapping[str, Any], base: Path | None = None) -> PhysicsCa
         name=meta.name,
         model=model,
         parameters=parameters,
-        sources=parameter_sources(table),
+        sources=parameter_sources(data.get("parameters", {})),
         initial=initial,
         law=law,
         simulation=simulation,

@@ -4,7 +4,8 @@ Sections (unknown ones are errors)::
 
     [case]        kind = "web-ocp" (hub-coiled) or "spool-ocp" (spool-coiled), name, description
     [model]       kind = "hub-coiled" (coiling = "clockwise") or "spool-coiled", pattern
-                  (as physics cases); a spool case's [ocp] is a SpoolOCPSection
+                  and, hub-coiled only, calibrate_from_fe (as physics cases); a spool case's
+                  [ocp] is a SpoolOCPSection
     [parameters]  WebParameters entries, numbers or { value, source = "thesis"|"assumption" };
                   omega_min, omega_f, torque_bound and final_time set the OCP's bounds
     [ocp]         OCPSection: lagrange, mayer, [[ocp.path]], [[ocp.boundary]] (expressions,
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -32,7 +34,7 @@ from workbench.ocp.casefile import OCPCase, SolverSpec
 from workbench.ps.mesh_solve import SolveOptions, check_nlp_size
 from workbench.ps.solution import MeshIteration, Solution
 
-from .cases import CaseSection, _validated, model_section_from_table
+from .cases import CaseSection, _validated, case_parameters, model_section_from_table
 from .models import MODELS
 from .ocp import (
     COIL_OFF,
@@ -43,7 +45,7 @@ from .ocp import (
     web_ocp,
 )
 from .ocp_terms import TORQUE, dense_minimum, dense_values, node_values
-from .parameters import WebParameters, web_parameters_from_table
+from .parameters import WebParameters
 from .pipeline import solve_web_case
 from .requirements import requirements_from_table
 from .spool_ocp import SpoolOCPCase, SpoolOCPSection, build_spool_case
@@ -143,9 +145,12 @@ def _check_size(problem, source: str, field: str) -> None:
         raise InputError(f"{source}: {field}", error.problem, error.fix) from None
 
 
-def web_ocp_case(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | SpoolOCPCase:
+def web_ocp_case(
+    data: Mapping[str, Any], source: str = "case", base: Path | None = None
+) -> WebOCPCase | SpoolOCPCase:
     """Validate a parsed web or spool OCP case (the ``[model]`` kind picks which) and build its
-    problem with the simulated first guess."""
+    problem with the simulated first guess; a hub-coiled case's web may be calibrated from an FE
+    mesh (``calibrate_from_fe``, a path relative to ``base``: :func:`.cases.case_parameters`)."""
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise InputError(
@@ -156,7 +161,13 @@ def web_ocp_case(data: Mapping[str, Any], source: str = "case") -> WebOCPCase | 
         model = model_section_from_table(data.get("model", {}))
         if model.kind == "hub-coiled" and model.coiling != "clockwise":
             raise InputError("[model].coiling", "the web OCP is built for clockwise arms")
-        parameters = web_parameters_from_table(data.get("parameters", {}), pattern=model.pattern)
+        if model.kind == "spool-coiled" and model.calibrate_from_fe is not None:
+            raise InputError(
+                "[model].calibrate_from_fe",
+                "the FE web is folded on the hub and has no spools to calibrate a spool case",
+                "remove it (the spool OCP uses the pattern's a(L), b(L))",
+            )
+        parameters = case_parameters(data, base)
         section = SpoolOCPSection if model.kind == "spool-coiled" else OCPSection
         ocp = _validated(section, data.get("ocp", {}), "[ocp]")
         solver = _validated(SolverSpec, data.get("solver", {}), "[solver]")

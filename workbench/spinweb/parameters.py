@@ -190,18 +190,3 @@ def web_parameters_from_table(
     except ValidationError as error:
         fix = "give a physical value in SI units"
         raise input_error_from(error, where, fix, WebParameters.model_fields) from None
-
-
-def pattern_of_case(case: Mapping[str, Any]) -> str:
-    """The ``[model].pattern`` of a parsed case, for the jobs that build its web from the tables
-    alone (robust; fit and design take web OCP cases, which have no calibration).  A case whose
-    a(L), b(L) come from an FE mesh (``calibrate_from_fe``, read by simulate and fe) is refused
-    there rather than run with the pattern's."""
-    model = case.get("model") or {}
-    if model.get("calibrate_from_fe") is not None:
-        raise InputError(
-            "[model].calibrate_from_fe",
-            "only simulate and fe read it",
-            "remove it to fit, design or judge robustness with the pattern's a(L), b(L)",
-        )
-    return model.get("pattern", "star")

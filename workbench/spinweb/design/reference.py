@@ -16,11 +16,8 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
-from workbench.spinweb.parameters import (
-    WebParameters,
-    pattern_of_case,
-    web_parameters_from_table,
-)
+from workbench.spinweb.cases import case_parameters
+from workbench.spinweb.parameters import WebParameters
 
 #: Columns of the "optimal" trajectory of a fit record (:func:`.pipeline.fit_record`).
 HUB_STATES = ("omega", "alpha", "alpha_dot")
@@ -129,14 +126,10 @@ def from_solution(
     return from_frames(frames, parameters, case_name=case_name, objective=solution.objective)
 
 
-def parameters_of_case(case: Mapping[str, Any]) -> WebParameters:
-    """The WebParameters of a parsed case dict (its [parameters] and [model].pattern)."""
-    return web_parameters_from_table(case.get("parameters", {}), pattern=pattern_of_case(case))
-
-
 def from_record(record: Any) -> ReferenceTrajectory:
     """A stored solve RunRecord (trajectories "coil-off" and "straight", or "deploy" for a spool
-    case; metrics "objective")."""
+    case; metrics "objective"); a ``calibrate_from_fe`` path in its case resolves against the
+    working directory (the record keeps the case, not its folder)."""
     if record.kind != "solve":
         raise InputError(
             f"run {record.run_id}", f"is a {record.kind!r} run", "give the id of a solve run"
@@ -151,7 +144,7 @@ def from_record(record: Any) -> ReferenceTrajectory:
     frames = [record.trajectories[name] for name in names]
     return from_frames(
         frames,
-        parameters_of_case(record.case),
+        case_parameters(record.case),
         case_name=record.case_name,
         objective=record.metrics.get("objective"),
         run_id=record.run_id,
