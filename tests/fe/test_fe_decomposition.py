@@ -25,14 +25,21 @@ def _case(step):
 
 def test_steps_switch_on_one_effect_each():
     """(a) has the folded real web's J₀ and station masses (the fe-arms model's own, a second
-    route) on stiff chains of its 2.5 m stations; (b) the default web's cable EA; only (d)
-    sticks at the hub radius among the consistency steps; (c) and the last are the real web."""
-    consistency, folded, flexible, unstuck, contact, real, calibrated = (_case(s) for s in steps())
+    route) on stiff chains of its 2.5 m stations; (b) the default web's cable EA; (c) the real
+    web with every cable as stiff as the consistency arms; only (d) sticks at the hub radius
+    among the consistency steps; the last four are the real web, two of them with contact."""
+    cases = [_case(s) for s in steps()]
+    consistency, folded, flexible, opening, contact, unstuck, stiff, real, calibrated = cases
     web = real.model()
     web_cable = web.material.axial_stiffness
+    arms = consistency.model().material.axial_stiffness
     assert WEB_CABLE_STIFFNESS == pytest.approx(web_cable, rel=1e-12)
     assert flexible.model().material.axial_stiffness == pytest.approx(web_cable, rel=1e-12)
-    assert consistency.model().material.axial_stiffness > 40 * web_cable
+    assert arms > 40 * web_cable
+    for case in (opening, stiff):
+        model = case.model()
+        assert model.material.axial_stiffness == pytest.approx(arms, rel=1e-12)
+        assert model.total_inertia() == pytest.approx(web.total_inertia(), rel=1e-12)
     assert flexible.model().rest_length[0] == pytest.approx(45.0507 / 19, rel=1e-4)  # ≤ 2.5 m
     chains, layout = folded.model(), real.folded_web()
     assert chains.total_inertia() == pytest.approx(web.total_inertia(), rel=1e-12)
@@ -46,7 +53,8 @@ def test_steps_switch_on_one_effect_each():
     assert chains.mass.sum() == pytest.approx(on_arms, rel=1e-12)
     radii = [case.model().hub_radius for case in (consistency, folded, flexible, contact)]
     assert radii == [0.0, 0.0, 0.0, 6.3]
-    assert unstuck.model().hub_radius == 0.0 and real.model().hub_radius == 6.3
+    assert [case.model().hub_radius for case in (opening, unstuck)] == [0.0, 0.0]
+    assert [case.model().hub_radius for case in (stiff, real)] == [6.3, 6.3]
     assert calibrated.model().total_inertia() == web.total_inertia()  # the same FE web
     assert calibrated.physics.parameters.pattern.startswith("fe-calibrated:")
 
@@ -59,7 +67,7 @@ def rows(tmp_path_factory):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("number", range(7))
+@pytest.mark.parametrize("number", range(9))
 def test_each_step_keeps_angular_momentum_and_energy(rows, number):
     """H to 1e-6 of H₀ (the stored summary) and E − E₀ = W − D to 0.1 % of E₀ (the stored
     history, :mod:`workbench.spinweb.fe.energy`); sticking only removes energy, and the switch

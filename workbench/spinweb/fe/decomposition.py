@@ -39,11 +39,22 @@ CALIBRATED = {"model.calibrate_from_fe": "fe-arms.toml"}
 WORKBENCH = [sys.executable, "-c", "from workbench.cli import main; main()"]
 
 
-def flexible_arms_modulus(case) -> float:
-    """E that gives the consistency arms (:mod:`.arms`, A = m_w/(ρ n L_max)) the web's cable EA."""
+def consistency_arm_area(case) -> float:
+    """A = m_w/(ρ n L_max) of the consistency arms (:mod:`.arms`) [m²]."""
     p = case.physics.parameters
-    area = p.web_mass / (case.fe.density * p.arms * p.max_length_value)
-    return WEB_CABLE_STIFFNESS / area
+    return p.web_mass / (case.fe.density * p.arms * p.max_length_value)
+
+
+def flexible_arms_modulus(case) -> float:
+    """E that gives the consistency arms the web's cable EA."""
+    return WEB_CABLE_STIFFNESS / consistency_arm_area(case)
+
+
+def stiff_web_modulus(case) -> float:
+    """E that gives the real web's cables the consistency arms' EA (45× the web cable's), so
+    that the star opens as a linkage of nearly inextensible bars."""
+    arm_stiffness = case.fe.youngs_modulus * consistency_arm_area(case)
+    return YOUNGS_MODULUS * arm_stiffness / WEB_CABLE_STIFFNESS
 
 
 @dataclass(frozen=True)
@@ -60,14 +71,16 @@ def steps() -> list[Step]:
     consistency = load_case(CASES / "fe-consistency.toml")
     flexible = {"fe.youngs_modulus": flexible_arms_modulus(consistency), "fe.mesh_width": 2.5}
     folded = {"fe.folding": "folded-arms", "fe.mesh_width": 2.5}
+    stiff = {"fe.youngs_modulus": stiff_web_modulus(consistency)}
+    opening = {**stiff, "fe.contact": False}
     return [
         Step("consistency case", "fe-consistency.toml", {}),
         Step("(a) real folding geometry and inertia", "fe-consistency.toml", folded),
         Step("(b) flexible arms (web cable EA, 2.5 m bars)", "fe-consistency.toml", flexible),
-        Step(
-            "(c) real web, no sticking (a + b + star opens)", "fe-arms.toml", {"fe.contact": False}
-        ),
+        Step("(c) star free to open (a + the star, stiff cables)", "fe-arms.toml", opening),
         Step("(d) hub contact with sticking", "fe-consistency.toml", {"fe.contact": True}),
+        Step("a + b + c: the real web without sticking", "fe-arms.toml", {"fe.contact": False}),
+        Step("a + c + d: the real web with stiff cables", "fe-arms.toml", stiff),
         Step("all: the real web (fe-arms)", "fe-arms.toml", {}),
         Step("all, analytical J₀, a(L), b(L) from the FE mesh", "fe-arms.toml", CALIBRATED),
     ]
