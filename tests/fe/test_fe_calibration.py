@@ -48,7 +48,7 @@ def test_the_consistency_mesh_gives_back_the_star_pattern():
     mesh's masses (a second, independent route) give them back to 1e-9."""
     case = load_case(CONSISTENCY)
     constants = case.physics.parameters.constants()
-    calibration = calibrate(case.model())
+    calibration = calibrate(case.model(), constants.web_mass, constants.corner_mass)
     lengths = np.linspace(0.0, constants.max_length, 11)
     assert calibration.max_length == pytest.approx(constants.max_length, rel=1e-12)
     assert calibration.a(lengths) == pytest.approx(constants.a(lengths, np), rel=1e-9, abs=1e-9)
@@ -74,13 +74,32 @@ def test_a_calibrated_case_runs_the_analytical_model_on_the_mesh(tmp_path):
     assert omega_c == pytest.approx(omega_p, rel=1e-5)
 
 
+def test_a_calibrated_web_follows_sampled_masses(tmp_path):
+    """A Monte-Carlo sample's m_w and m_c reach a calibrated a(L), b(L): calibrated from the
+    consistency mesh (built to the star pattern) and given m_w × 1.1, m_c × 0.8, they are the star
+    pattern's for those masses to 1e-9, and the nominal masses give the mesh's back."""
+    calibrated = _physics_case(tmp_path, str(CONSISTENCY)).parameters
+    plain = load_case(CONSISTENCY).physics.parameters
+    changes = {"web_mass": 1.1 * plain.web_mass, "corner_mass": 0.8 * plain.corner_mass}
+    c = calibrated.model_copy(update=changes).constants()
+    p = plain.model_copy(update=changes).constants()
+    lengths = np.linspace(0.0, p.max_length, 7)
+    assert c.a(lengths, np) == pytest.approx(p.a(lengths, np), rel=1e-9, abs=1e-9)
+    assert c.b(lengths, np) == pytest.approx(p.b(lengths, np), rel=1e-9, abs=1e-9)
+    assert c.a(lengths, np) != pytest.approx(calibrated.constants().a(lengths, np), rel=1e-3)
+    assert calibrated.folding.tip_mass(c) == pytest.approx(p.corner_mass, rel=1e-9)
+    density = calibrated.folding.line_density(lengths / 2, lengths, c)
+    assert density == pytest.approx(plain.folding.line_density(lengths / 2, lengths, p), abs=1e-9)
+
+
 def test_the_real_web_calibration_keeps_its_mesh_inertia():
     """fe-arms: J₀ is the folded mesh's Σ m ρ² (7614.87 kg m², docs/fe.md), L_max its 18
     stations of 2.5 m, and J_hub + a(L_max) r² = J₀; the uncoiled mass grows from the four
     corner masses at the tips."""
     case = load_case(CASES / "fe-arms.toml")
     model = case.model()
-    calibration = calibrate(model)
+    p = case.physics.parameters
+    calibration = calibrate(model, p.web_mass, p.corner_mass)
     assert calibration.initial_inertia == pytest.approx(model.total_inertia(), rel=1e-12)
     assert calibration.initial_inertia == pytest.approx(7614.87, abs=0.01)
     assert calibration.max_length == 45.0

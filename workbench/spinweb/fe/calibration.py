@@ -13,6 +13,9 @@ case file instead of the folding pattern's.
   docs/references.md §1); db/dL = a(L), so b(L) = c₀ L + c₁ L²/2 + c₂ L³/3.
 - L_max is the mesh's arm length K Δ, and the hub of the coiled model (Eqs. 3.41–3.43) gets the
   rest of J₀: J_hub = J₀ − a(L_max) r², so that J_hub + a(L_max) r² = J₀.
+- Other masses than the mesh's (a Monte-Carlo sample's m_w, m_c): the corner masses sit at the
+  tips, so a(L) is m_c plus a web part, and the web part scales with m_w:
+  a(L; m_w, m_c) = m_c + (m_w/m_w,mesh) (a(L) − m_c,mesh), likewise b(L) with m_c L.
 """
 
 from __future__ import annotations
@@ -31,22 +34,38 @@ FIELD = "[model].calibrate_from_fe"
 
 @dataclass(frozen=True)
 class Calibration:
-    """J₀, a(L) = c₀ + c₁ L + c₂ L² and L_max of a folded FE mesh."""
+    """J₀, a(L) = c₀ + c₁ L + c₂ L² and L_max of a folded FE mesh, and the web and corner masses
+    the mesh was built with."""
 
     initial_inertia: float  # J₀ [kg m²]
     coefficients: tuple[float, float, float]  # c₀ [kg], c₁ [kg/m], c₂ [kg/m²]
     max_length: float  # K Δ [m]
     fit_error: float  # largest |a_fit − a_mesh| at the stations [kg]
+    web_mass: float  # m_w of the mesh [kg]
+    corner_mass: float  # m_c of the mesh, at the tips [kg]
 
-    def a(self, length):
-        """a(L), Eq. 3.21."""
+    def a(self, length, web_mass=None, corner_mass=None):
+        """a(L), Eq. 3.21, of the mesh, or for other masses m_w, m_c (module docstring)."""
         c0, c1, c2 = self.coefficients
-        return c0 + c1 * length + c2 * length**2
+        return self._for_masses(c0 + c1 * length + c2 * length**2, 1.0, web_mass, corner_mass)
 
-    def b(self, length):
-        """b(L) = ∫₀ᴸ a, Eq. 3.22."""
+    def b(self, length, web_mass=None, corner_mass=None):
+        """b(L) = ∫₀ᴸ a, Eq. 3.22, of the mesh, or for other masses m_w, m_c."""
         c0, c1, c2 = self.coefficients
-        return length * (c0 + c1 * length / 2 + c2 * length**2 / 3)
+        mesh = length * (c0 + c1 * length / 2 + c2 * length**2 / 3)
+        return self._for_masses(mesh, length, web_mass, corner_mass)
+
+    def web_share(self, web_mass) -> float:
+        """m_w / m_w,mesh: the factor on the web part of a(L) and b(L)."""
+        return 1.0 if web_mass is None else web_mass / self.web_mass
+
+    def _for_masses(self, mesh, tip_moment, web_mass, corner_mass):
+        """The corners' m_c·u (u = 1 in a, L in b) plus the web part scaled to m_w."""
+        if web_mass is None and corner_mass is None:
+            return mesh
+        corners = self.corner_mass if corner_mass is None else corner_mass
+        web = mesh - self.corner_mass * tip_moment
+        return corners * tip_moment + self.web_share(web_mass) * web
 
     def hub_inertia(self, hub_radius: float) -> float:
         """J_hub = J₀ − a(L_max) r² of the coiled model."""
@@ -76,8 +95,8 @@ def uncoiled_mass(model: FEModel) -> tuple[np.ndarray, np.ndarray]:
     return lengths, a
 
 
-def calibrate(model: FEModel) -> Calibration:
-    """The :class:`Calibration` of a folded FE model (module docstring)."""
+def calibrate(model: FEModel, web_mass: float, corner_mass: float) -> Calibration:
+    """The :class:`Calibration` of a folded FE model built with m_w and m_c (module docstring)."""
     lengths, a = uncoiled_mass(model)
     c2, c1, c0 = np.polyfit(lengths, a, 2)
     fitted = c0 + c1 * lengths + c2 * lengths**2
@@ -86,6 +105,8 @@ def calibrate(model: FEModel) -> Calibration:
         (float(c0), float(c1), float(c2)),
         float(lengths[-1]),
         float(np.abs(fitted - a).max()),
+        web_mass,
+        corner_mass,
     )
 
 
@@ -96,11 +117,15 @@ def calibrated_pattern(calibration: Calibration, name: str) -> FoldingPattern:
         FoldingPattern(
             name=name,
             equations="3.21, 3.22 fitted to the FE mesh",
-            deployed_mass=lambda L, c, m: calibration.a(L),
-            first_moment=lambda L, c, m: calibration.b(L),
+            deployed_mass=lambda L, c, m: calibration.a(L, c.web_mass, c.corner_mass),
+            first_moment=lambda L, c, m: calibration.b(L, c.web_mass, c.corner_mass),
             max_length=lambda p: calibration.max_length,
-            line_density=lambda l, L, c: c1 + 2 * c2 * (L - l),
-            tip_mass=lambda c: c0,
+            line_density=lambda l, L, c: (
+                calibration.web_share(c.web_mass) * (c1 + 2 * c2 * (L - l))
+            ),
+            tip_mass=lambda c: (
+                c.corner_mass + calibration.web_share(c.web_mass) * (c0 - calibration.corner_mass)
+            ),
         )
     )
 
@@ -116,7 +141,8 @@ def fe_calibration(path: Path) -> Calibration:
         data = read_toml(path)
         model_table = {k: v for k, v in data.get("model", {}).items() if k != "calibrate_from_fe"}
         case = load_case({**data, "model": model_table}, str(path), path.parent, kinds=("fe",))
-        return calibrate(case.model())
+        p = case.physics.parameters
+        return calibrate(case.model(), p.web_mass, p.corner_mass)
     except InputError as error:
         if error.where == FIELD:
             raise
