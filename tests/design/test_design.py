@@ -15,6 +15,7 @@ from workbench.spinweb.case import load_case
 from workbench.spinweb.design.designer import DesignOptions, design_law
 from workbench.spinweb.design.families import family
 from workbench.spinweb.design.pipeline import reference_from_case
+from workbench.spinweb.fe.claims import LAWS
 from workbench.spinweb.models import HUB_COILED, SPOOL_COILED, hub_coiled_initial_state
 from workbench.spinweb.requirements import case_requirements, evaluate, trajectory_of_simulation
 from workbench.spinweb.spool_locked import continue_locked
@@ -65,6 +66,15 @@ def test_a_designed_law_meets_every_requirement_in_an_independent_event_simulati
         item.margin / abs(item.limit) for item in verdicts.items if item.measured and item.limit
     ]
     assert min(relative) < 0.02
+
+
+@pytest.mark.parametrize("law", ["mk-power", "mk-modified"])
+def test_the_fe_claims_run_the_case_1_designs(designs, law):
+    """The FE claims (workbench/spinweb/fe/claims.py, issue 15 item 5) carry these designs,
+    rounded to six figures."""
+    settings = LAWS[law]
+    for name, value in designs["web-case1", law].parameters.items():
+        assert settings[f"law.{name}"] == pytest.approx(value, rel=1e-5)
 
 
 def test_closeness_is_bought_by_the_requirements(optimum, designs):

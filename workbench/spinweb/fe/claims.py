@@ -1,9 +1,11 @@
 """The thesis's FE claims checked (issue 15, item 5): the three MK-type laws on ``fe-arms`` and
 ``fe-one-step``, FE and analytical model side by side (hub reversal, ω_min, ω(t_f)).
 
-The laws carry the parameters the requirement-driven design found for web case 1
-(docs/requirements-design.md, "Measured"); the MK-law, for which no M̂ meets the requirements,
-keeps the case files' M̂ = 3 kN m.  Run: ``.venv/bin/python -m workbench.spinweb.fe.claims``.
+The laws carry the parameters the requirement-driven design finds for web case 1
+(docs/requirements-design.md, "Measured"; tests/design checks them against a fresh design).
+Both FE cases have case 1's ``[parameters]``, hence its requirements, so these are the designs
+for their web.  The MK-law, for which no M̂ meets the requirements, keeps the case files'
+M̂ = 3 kN m.  Run: ``.venv/bin/python -m workbench.spinweb.fe.claims``.
 """
 
 from __future__ import annotations
@@ -13,11 +15,11 @@ import pandas as pd
 from workbench.spinweb.case import load_case
 from workbench.spinweb.fe.decomposition import CASES
 
-#: Law name -> ``--set`` edits (docs/requirements-design.md, case 1).
+#: Law name -> ``--set`` edits: ``workbench design problems/cases/web-case1.toml --law NAME``.
 LAWS = {
     "mk": {"law.torque_max": 3000.0},
-    "mk-power": {"law.torque_max": 3907.6, "law.exponent": 3.3136},
-    "mk-modified": {"law.torque_max": 3448.6, "law.omega_f": 0.93326},
+    "mk-power": {"law.torque_max": 3905.88, "law.exponent": 3.31313},
+    "mk-modified": {"law.torque_max": 3456.54, "law.omega_f": 0.933256},
 }
 CASE_FILES = ("fe-arms.toml", "fe-one-step.toml")
 
