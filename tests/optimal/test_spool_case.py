@@ -8,6 +8,8 @@ import pytest
 from workbench.mathns import NUMPY
 from workbench.ps.mesh_solve import SolveOptions, solve_on_mesh
 from workbench.ps.numeric import PhaseFunctions
+from workbench.ps.solve import solve
+from workbench.ps.transcription import MeshGeometry
 from workbench.spinweb.case import load_case
 from workbench.spinweb.spool_coiled import spool_rhs
 from workbench.spinweb.spool_ocp import DEPLOY, SpoolOCPCase
@@ -40,8 +42,8 @@ def test_spool_case_solves_on_its_first_mesh_with_both_controls(spool):
     # ∫ (M² + (r nN)²) dt by the LGL quadrature of the node values equals the objective.
     r = float(case.parameters.constants().hub_radius)
     integrand = torque**2 + (r * tension) ** 2
-    t = phase.node_time
-    assert np.trapezoid(integrand, t) == pytest.approx(solution.objective, rel=2e-2)
+    weights = (phase.tf - phase.t0) * MeshGeometry.of(phase.mesh).node_weight
+    assert weights @ integrand == pytest.approx(solution.objective, rel=1e-12)
 
 
 def test_spool_phase_dynamics_are_the_physics_models_equations(spool):
@@ -54,3 +56,14 @@ def test_spool_phase_dynamics_are_the_physics_models_equations(spool):
     )
     expected = np.array(spool_rhs(phase.states, phase.controls, case.parameters.constants(), NUMPY))
     np.testing.assert_allclose(f, expected, rtol=1e-12, atol=1e-12)
+
+
+def test_spool_case_refines_to_its_reference_optimum_without_a_long_pass():
+    """With refinement the shipped case reaches J = 909393306.64 (within 1e-8); on the uniform
+    first mesh it had before, one pass moved the arms' pay-out from 46 s to the start in 1364
+    IPOPT iterations, which the graded first mesh avoids (the largest pass takes 157)."""
+    case = load_case(CASE)
+    solution = solve(case.problem, SolveOptions(**case.solver.options()))
+    assert solution.status == "optimal", solution.message
+    assert solution.objective == pytest.approx(909393306.64, rel=1e-8)
+    assert max(item.iterations for item in solution.mesh_history) < 500
