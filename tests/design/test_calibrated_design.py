@@ -8,13 +8,15 @@ import numpy as np
 import pytest
 
 from workbench.errors import InputError
-from workbench.jobs.registry import execute_job
+from workbench.jobs.registry import execute_job, job_inputs
 from workbench.ps.mesh_solve import SolveOptions
 from workbench.spinweb.case import load_case
+from workbench.spinweb.cases import case_parameters
 from workbench.spinweb.design.designer import DesignOptions, design_law
 from workbench.spinweb.design.reference import from_solution
-from workbench.spinweb.fe.calibration import FIELD, fe_calibration
+from workbench.spinweb.fe.calibration import FIELD, fe_calibration, read_fe_case
 from workbench.spinweb.requirements import case_requirements
+from workbench.store.keys import run_key
 from workbench.tomlfile import read_toml
 
 CASES = Path(__file__).resolve().parents[2] / "problems" / "cases"
@@ -36,6 +38,11 @@ def case1(calibrate_from_fe: str | None = None) -> dict:
     return data
 
 
+def arms_calibration():
+    """The calibration of problems/cases/fe-arms.toml, computed directly."""
+    return fe_calibration(read_fe_case(CASES / ARMS), str(CASES / ARMS))
+
+
 def loaded(calibrate_from_fe: str | None = None):
     """Web case 1 loaded as the CLI loads it: relative paths against problems/cases."""
     return load_case(case1(calibrate_from_fe), str(CASE1))
@@ -45,10 +52,10 @@ def test_the_web_ocp_reads_the_calibration_of_the_real_web():
     """The web OCP's model is the mesh's: J₀, L_max and J_hub = J₀ − a(L_max) r² of the
     calibration, a(L), b(L) its fit (Eqs. 3.21–3.22); the path resolves against the case's
     folder."""
-    calibration = fe_calibration(CASES / ARMS)
+    calibration = arms_calibration()
     case = loaded(ARMS)
     p = case.parameters.constants()
-    assert case.parameters.pattern == f"fe-calibrated:{(CASES / ARMS).resolve()}"
+    assert case.parameters.pattern.startswith("fe-calibrated:")
     assert p.fully_coiled_inertia(np) == pytest.approx(calibration.initial_inertia, rel=1e-12)
     assert p.fully_coiled_inertia(np) == pytest.approx(7614.87, abs=0.01)
     assert p.max_length == 45.0
@@ -110,6 +117,28 @@ def test_a_robust_run_judges_the_calibrated_web(tmp_path):
     assert web.fully_coiled_inertia(np) == pytest.approx(7614.872721, rel=1e-9)
 
 
+def test_a_job_stores_the_fe_case_it_was_calibrated_from(tmp_path, monkeypatch):
+    """The case a job runs, keys and stores holds the FE case file itself (parsed), so a design
+    from the stored run needs no file: from another folder it builds the same web (J₀ to 1e-12)
+    and its key changes when the FE web does."""
+    case = tmp_path / "calibrated.toml"
+    text = CASE1.read_text().replace('pattern = "star"', f'calibrate_from_fe = "{ARMS}"')
+    case.write_text(text)
+    (tmp_path / ARMS).write_text((CASES / ARMS).read_text())
+    data, _ = job_inputs("solve", case)
+    stored = data["model"]["calibrate_from_fe"]
+    assert stored == read_fe_case(CASES / ARMS)
+    monkeypatch.chdir(CASES.parent)  # a folder without the FE file
+    web = case_parameters(data).constants()
+    assert web.fully_coiled_inertia(np) == pytest.approx(
+        arms_calibration().initial_inertia, rel=1e-12
+    )
+    (tmp_path / ARMS).write_text((CASES / ARMS).read_text().replace("2.5", "5.0", 1))
+    edited, _ = job_inputs("solve", case)
+    assert edited["model"]["calibrate_from_fe"] != stored
+    assert run_key("solve", edited, {}) != run_key("solve", data, {})
+
+
 @pytest.fixture(scope="module")
 def solved():
     """Case 1 solved plain and calibrated from both FE files: (summary, design reference)."""
@@ -135,7 +164,7 @@ def test_the_optimum_moves_with_the_real_web_and_not_with_the_pattern(solved):
     assert plain["switch_time"] == pytest.approx(11.4685, abs=1e-3)
     assert arms["switch_time"] == pytest.approx(10.4272, abs=1e-3)
     assert reference.parameters.constants().fully_coiled_inertia(np) == pytest.approx(
-        fe_calibration(CASES / ARMS).initial_inertia, rel=1e-12
+        arms_calibration().initial_inertia, rel=1e-12
     )
 
 

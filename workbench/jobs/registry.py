@@ -27,6 +27,8 @@ from workbench.errors import InputError, crash_line
 from workbench.numbers import case_json
 from workbench.store import RUN_KINDS, RunRecord, software_version
 
+from .common import case_folder
+
 #: Every kind the store knows maps to its job module.
 JOB_MODULES = {kind: f"workbench.jobs.{kind}" for kind in RUN_KINDS}
 JOB_KINDS = tuple(JOB_MODULES)
@@ -58,7 +60,8 @@ def _read_case(case: str | Path | Mapping[str, Any], source: str) -> tuple[dict,
 def job_inputs(
     kind: str, case: str | Path | Mapping[str, Any], source: str = "case", files: bool = True
 ) -> tuple[dict, str]:
-    """The case as the self-contained JSON dict that is run, keyed and stored, and its source.
+    """The case as the self-contained JSON dict that is run, keyed and stored, and its source
+    (an FE case named by ``[model] calibrate_from_fe`` is read into it).
 
     ``files=False`` (the dashboard) refuses a case that names a file on this machine (a torque
     table): no user input names a server-side path."""
@@ -67,6 +70,9 @@ def job_inputs(
         from workbench.spinweb.case import refuse_file_references
 
         refuse_file_references(data, source)
+    from workbench.spinweb.cases import inline_calibration
+
+    data = inline_calibration(data, case_folder(source))
     normalise = getattr(job_module(kind), "normalise", None)
     return (normalise(data, source) if normalise else data), source
 

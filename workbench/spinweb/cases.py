@@ -59,11 +59,11 @@ class ModelSection(BaseModel):
     coiling: Literal["clockwise", "counterclockwise"] = Field(
         "clockwise", description="direction the arms coil around the hub [-]"
     )
-    calibrate_from_fe: str | None = Field(
+    calibrate_from_fe: str | dict[str, Any] | None = Field(
         None,
         description=(
             "FE case file (relative to this one) whose folded mesh gives J₀, a(L), b(L) "
-            "(workbench.spinweb.fe.calibration) [-]"
+            "(workbench.spinweb.fe.calibration); a stored run holds the parsed file [-]"
         ),
     )
 
@@ -102,20 +102,39 @@ def model_section_from_table(table: Mapping[str, Any]) -> ModelSection:
 
 def case_parameters(data: Mapping[str, Any], base: Path | None = None) -> WebParameters:
     """The analytical web of a parsed case: its ``[parameters]`` with ``[model].pattern``, or,
-    when ``[model].calibrate_from_fe`` names an FE case file (relative to ``base``, the case
-    file's folder; default the working directory), with J₀, a(L), b(L) and L_max of that folded
-    mesh (Eqs. 3.21–3.22 fitted, :mod:`workbench.spinweb.fe.calibration`).  Every job that
-    builds the web from a case's tables reads it here: simulate, fe, solve, fit, design,
-    robust."""
+    when ``[model].calibrate_from_fe`` names an FE case (a file relative to ``base``, the case
+    file's folder, default the working directory; or that file parsed, as a job stores it:
+    :func:`inline_calibration`), with J₀, a(L), b(L) and L_max of its folded mesh
+    (Eqs. 3.21–3.22 fitted, :mod:`workbench.spinweb.fe.calibration`).  Every job that builds the
+    web from a case's tables reads it here: simulate, fe, solve, fit, design, robust."""
     model = model_section_from_table(data.get("model") or {})
     table = data.get("parameters", {})
     parameters = web_parameters_from_table(table, pattern=model.pattern)
-    if model.calibrate_from_fe is None:
+    reference = model.calibrate_from_fe
+    if reference is None:
         return parameters
-    from .fe.calibration import calibrated_parameters
+    from .fe.calibration import calibrated_parameters, read_fe_case
 
-    path = (base or Path.cwd()) / model.calibrate_from_fe
-    return web_parameters_from_table(table, **calibrated_parameters(path, parameters.hub_radius))
+    if isinstance(reference, str):
+        path = (base or Path.cwd()) / reference
+        fe_case, source = read_fe_case(path), str(path)
+    else:
+        fe_case, source = reference, "the stored FE case"
+    overrides = calibrated_parameters(fe_case, source, parameters.hub_radius)
+    return web_parameters_from_table(table, **overrides)
+
+
+def inline_calibration(data: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """The case with a ``[model].calibrate_from_fe`` path (relative to ``folder``) replaced by
+    the FE case file it names, parsed: the case a job runs, keys and stores then stands alone
+    (a later design from the stored run needs no file) and its key changes with the FE web."""
+    model = data.get("model")
+    if not isinstance(model, Mapping) or not isinstance(model.get("calibrate_from_fe"), str):
+        return data
+    from .fe.calibration import read_fe_case
+
+    fe_case = read_fe_case(folder / model["calibrate_from_fe"])
+    return {**data, "model": {**model, "calibrate_from_fe": fe_case}}
 
 
 @dataclass(frozen=True)

@@ -20,16 +20,20 @@ case file instead of the folding pattern's.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from workbench.errors import InputError
 from workbench.spinweb.fe.model import FEModel, lumped_masses
 from workbench.spinweb.patterns import FoldingPattern, register_pattern
+from workbench.store.keys import content_hash
 
 FIELD = "[model].calibrate_from_fe"
+FIX = 'name an FE case file ([case] kind = "fe"), relative to this case file'
 
 
 @dataclass(frozen=True)
@@ -130,30 +134,44 @@ def calibrated_pattern(calibration: Calibration, name: str) -> FoldingPattern:
     )
 
 
-def fe_calibration(path: Path) -> Calibration:
-    """The calibration of the FE web of the case file at ``path``; a one-line InputError naming
-    :data:`FIELD` when the file cannot be read or is not an FE case with star arms."""
-    from workbench.spinweb.case import load_case
+def read_fe_case(path: Path) -> dict[str, Any]:
+    """The FE case file at ``path``, parsed, without a ``calibrate_from_fe`` of its own; a
+    one-line InputError naming :data:`FIELD` when it cannot be read."""
     from workbench.tomlfile import read_toml
 
-    fix = 'name an FE case file ([case] kind = "fe"), relative to this case file'
     try:
         data = read_toml(path)
-        model_table = {k: v for k, v in data.get("model", {}).items() if k != "calibrate_from_fe"}
-        case = load_case({**data, "model": model_table}, str(path), path.parent, kinds=("fe",))
+    except InputError as error:
+        raise InputError(FIELD, f"{path}: {error}", FIX) from None
+    model = {k: v for k, v in data.get("model", {}).items() if k != "calibrate_from_fe"}
+    return {**data, "model": model}
+
+
+def fe_calibration(fe_case: Mapping[str, Any], source: str) -> Calibration:
+    """The calibration of the FE web of a parsed FE case (``source`` names it in messages, and
+    its folder is where the case's own relative paths resolve); a one-line InputError naming
+    :data:`FIELD` when it is not an FE case with star arms."""
+    from workbench.spinweb.case import load_case
+
+    folder = Path(source).parent if Path(source).is_file() else None
+    try:
+        case = load_case(dict(fe_case), source, folder, kinds=("fe",))
         p = case.physics.parameters
         return calibrate(case.model(), p.web_mass, p.corner_mass)
     except InputError as error:
         if error.where == FIELD:
             raise
-        raise InputError(FIELD, f"{path}: {error}", fix) from None
+        raise InputError(FIELD, f"{source}: {error}", FIX) from None
 
 
-def calibrated_parameters(path: Path, hub_radius: float) -> dict[str, object]:
+def calibrated_parameters(
+    fe_case: Mapping[str, Any], source: str, hub_radius: float
+) -> dict[str, object]:
     """The [parameters] overrides of a calibrated analytical case: the registered pattern's
-    name, L_max and J_hub (:class:`Calibration`) for a hub of radius ``hub_radius``."""
-    calibration = fe_calibration(path)
-    name = f"fe-calibrated:{path.resolve()}"
+    name (by the FE case's content, so the same web has one name wherever its file lies), L_max
+    and J_hub (:class:`Calibration`) for a hub of radius ``hub_radius``."""
+    calibration = fe_calibration(fe_case, source)
+    name = f"fe-calibrated:{content_hash(dict(fe_case))[:16]}"
     calibrated_pattern(calibration, name)
     return {
         "pattern": name,
