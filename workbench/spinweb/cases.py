@@ -119,7 +119,7 @@ def case_parameters(data: Mapping[str, Any], base: Path | None = None) -> WebPar
         path = (base or Path.cwd()) / reference
         fe_case, source = read_fe_case(path), str(path)
     else:
-        fe_case, source = reference, "the stored FE case"
+        fe_case, source = reference, "the inline FE case"
     overrides = calibrated_parameters(fe_case, source, parameters.hub_radius)
     return web_parameters_from_table(table, **overrides)
 

@@ -142,7 +142,7 @@ def read_fe_case(path: Path) -> dict[str, Any]:
     try:
         data = read_toml(path)
     except InputError as error:
-        raise InputError(FIELD, f"{path}: {error}", FIX) from None
+        raise InputError(FIELD, str(error), FIX) from None
     model = {k: v for k, v in data.get("model", {}).items() if k != "calibrate_from_fe"}
     return {**data, "model": model}
 
@@ -161,7 +161,7 @@ def fe_calibration(fe_case: Mapping[str, Any], source: str) -> Calibration:
     except InputError as error:
         if error.where == FIELD:
             raise
-        raise InputError(FIELD, f"{source}: {error}", FIX) from None
+        raise InputError(FIELD, str(error), FIX) from None
 
 
 def calibrated_parameters(
