@@ -4,7 +4,10 @@ pairs, with the machine's load average), and the wall time of the default arm de
 (problems/cases/fe-arms.toml, 100 s simulated).
 
 Run: .venv/bin/python benchmarks/bench_fe.py [--steps N] [--numpy-steps N] [--threads N]
-     [--repeats N] [--skip-deployment]
+     [--repeats N] [--mesh-width M] [--skip-deployment]
+
+``--mesh-width`` measures the loops on a finer (or coarser) net of the same web: the work per
+step grows with the bars, the serial part of the parallel step with the hub nodes.
 """
 
 from __future__ import annotations
@@ -79,13 +82,15 @@ def main() -> None:
     parser.add_argument("--numpy-steps", type=int, default=500)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--mesh-width", type=float, help="Δ of the net [m] (default the case's)")
     parser.add_argument("--skip-deployment", action="store_true")
     args = parser.parse_args()
-    case = load_case(CASE)
+    settings = {} if args.mesh_width is None else {"fe.mesh_width": args.mesh_width}
+    case = load_case(CASE, settings=settings)
     model = case.model()
     dt = time_step(model)
     law = compile_law(case.physics.law, dt)
-    print(f"default web: {model.n_nodes} nodes, {model.n_bars} bars, dt = {dt:.6g} s")
+    print(f"web: {model.n_nodes} nodes, {model.n_bars} bars, dt = {dt:.6g} s")
     numba_rate(model, law, dt, 10)  # compile (or load the cache) outside the timing
     fast, x_fast = numba_rate(model, law, dt, args.numpy_steps)
     slow, x_slow = numpy_rate(model, law, dt, args.numpy_steps)
