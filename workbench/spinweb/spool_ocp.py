@@ -79,7 +79,9 @@ class SpoolOCPSection(BolzaTerms):
     omega_upper: float = Field(
         10.0, gt=0, description="upper bound of ω keeping the NLP bounded [rad/s]"
     )
-    mesh: PhaseMesh = PhaseMesh(segments=40, nodes=6)
+    #: Segments growing 6% each: short ones where the arms start paying out (on 40 equal ones a
+    #: refinement pass took 1364 IPOPT iterations moving the pay-out start; docs/web-ocp.md).
+    mesh: PhaseMesh = PhaseMesh(segments=40, nodes=6, grading=1.06)
     guess: SpoolGuessLaw = SpoolGuessLaw()
 
 
