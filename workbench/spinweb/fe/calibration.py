@@ -116,7 +116,7 @@ def calibrate(model: FEModel, web_mass: float, corner_mass: float) -> Calibratio
 
 def calibrated_pattern(calibration: Calibration, name: str) -> FoldingPattern:
     """A folding pattern with the calibrated a(L), b(L) and L_max, registered as ``name``."""
-    c0, c1, c2 = calibration.coefficients
+    _, c1, c2 = calibration.coefficients
     return register_pattern(
         FoldingPattern(
             name=name,
@@ -127,9 +127,7 @@ def calibrated_pattern(calibration: Calibration, name: str) -> FoldingPattern:
             line_density=lambda l, L, c: (
                 calibration.web_share(c.web_mass) * (c1 + 2 * c2 * (L - l))
             ),
-            tip_mass=lambda c: (
-                c.corner_mass + calibration.web_share(c.web_mass) * (c0 - calibration.corner_mass)
-            ),
+            tip_mass=lambda c: calibration.a(0.0, c.web_mass, c.corner_mass),
         )
     )
 
@@ -148,14 +146,13 @@ def read_fe_case(path: Path) -> dict[str, Any]:
 
 
 def fe_calibration(fe_case: Mapping[str, Any], source: str) -> Calibration:
-    """The calibration of the FE web of a parsed FE case (``source`` names it in messages, and
-    its folder is where the case's own relative paths resolve); a one-line InputError naming
-    :data:`FIELD` when it is not an FE case with star arms."""
+    """The calibration of the FE web of a parsed FE case (``source`` names it in messages; a file
+    there is where the case's own relative paths resolve, as :func:`load_case` does it); a
+    one-line InputError naming :data:`FIELD` when it is not an FE case with star arms."""
     from workbench.spinweb.case import load_case
 
-    folder = Path(source).parent if Path(source).is_file() else None
     try:
-        case = load_case(dict(fe_case), source, folder, kinds=("fe",))
+        case = load_case(dict(fe_case), source, kinds=("fe",))
         p = case.physics.parameters
         return calibrate(case.model(), p.web_mass, p.corner_mass)
     except InputError as error:
